@@ -35,6 +35,7 @@ if(ONERING_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)  # before the libraries: their install rules use it
 add_subdirectory(libanalysis)
 add_subdirectory(apps)
 
@@ -43,11 +44,9 @@ if(ONERING_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Install + package config, so that another project can find_package(onering).
-include(GNUInstallDirs)
+# Install + package config, so that another project can find_package(onering COMPONENTS ...).
 include(CMakePackageConfigHelpers)
-install(DIRECTORY libanalysis/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS onering_analysis onering_warnings EXPORT oneringTargets
+install(TARGETS onering_core onering_analysis onering_evaluation onering_warnings EXPORT oneringTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

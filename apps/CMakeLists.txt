@@ -14,4 +14,4 @@ add_executable(onering
 )
 target_compile_definitions(onering PRIVATE ONERING_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(onering PRIVATE ONERING_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")  # plot_synthetic.py
-target_link_libraries(onering PRIVATE onering::analysis CLI11::CLI11 OpenMP::OpenMP_CXX onering_warnings)
+target_link_libraries(onering PRIVATE onering::analysis onering::evaluation CLI11::CLI11 OpenMP::OpenMP_CXX onering_warnings)

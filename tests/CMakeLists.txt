@@ -6,7 +6,7 @@ add_library(onering_test_support STATIC
   support/cli_run.cpp
 )
 target_include_directories(onering_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(onering_test_support PUBLIC onering::analysis GTest::gtest PRIVATE onering_warnings)
+target_link_libraries(onering_test_support PUBLIC onering::evaluation GTest::gtest PRIVATE onering_warnings)
 
 add_executable(onering_tests
   analysis/test_point_set.cpp
@@ -25,7 +25,7 @@ add_executable(onering_tests
   analysis/test_bench_claims.cpp
   analysis/test_features.cpp
 )
-target_link_libraries(onering_tests PRIVATE onering_test_support onering::analysis GTest::gtest_main
+target_link_libraries(onering_tests PRIVATE onering_test_support onering::evaluation GTest::gtest_main
                       OpenMP::OpenMP_CXX onering_warnings)
 gtest_discover_tests(onering_tests DISCOVERY_TIMEOUT 60)
 target_compile_definitions(onering_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")  # test_bench_claims.cpp

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 
+#include "onering/analysis/io/analysis_io.hpp"
 #include "onering/analysis/analyze.hpp"
 
 #include <array>

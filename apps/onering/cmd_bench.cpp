@@ -6,8 +6,8 @@
 #include "commands.hpp"
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/analysis/baselines.hpp"
-#include "onering/analysis/knn_index.hpp"
+#include "onering/evaluation/baselines.hpp"
+#include "onering/core/knn_index.hpp"
 
 #include <malloc.h>
 #include <omp.h>

@@ -11,12 +11,12 @@
 #include "commands.hpp"
 #include "progress.hpp"
 
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/evaluation/estimators.hpp"
-#include "onering/analysis/evaluation/mesh_cases.hpp"
-#include "onering/analysis/evaluation/normal_metrics.hpp"
-#include "onering/analysis/io/mesh_io.hpp"
-#include "onering/analysis/knn_index.hpp"
+#include "onering/core/error.hpp"
+#include "onering/evaluation/estimators.hpp"
+#include "onering/evaluation/mesh_cases.hpp"
+#include "onering/evaluation/normal_metrics.hpp"
+#include "onering/evaluation/reference_surface.hpp"
+#include "onering/core/knn_index.hpp"
 
 #include <omp.h>
 
@@ -282,7 +282,7 @@ void mesh_claims(const VariantRun& v, std::vector<Claim>& claims) {
 }  // namespace
 
 int run_bench_mesh(const BenchMeshOptions& o) {
-  const TriangleMesh mesh = io::read_mesh(o.mesh);
+  const ReferenceSurface mesh = read_reference_surface(o.mesh);
   const std::vector<MeshVariant> variants = evaluation::parse_variants(o.variants);
   const std::vector<Estimator> estimators = evaluation::table1_estimators(o.params, !o.no_features);
   make_dir(o.out);
@@ -435,7 +435,7 @@ double mean_of(const std::vector<double>& v, const std::vector<ShapeClass>& cls,
 }  // namespace
 
 int run_bench_noise(const BenchNoiseOptions& o) {
-  const TriangleMesh mesh = evaluation::normalised_mesh(io::read_mesh(o.mesh));
+  const ReferenceSurface mesh = evaluation::normalised_mesh(read_reference_surface(o.mesh));
   make_dir(o.out);
   // The points: the mesh's vertices; the truth: the clean mesh's area-weighted normals.
   std::vector<Eigen::Vector3d> clean, truth;

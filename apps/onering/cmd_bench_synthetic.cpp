@@ -8,9 +8,9 @@
 #include "commands.hpp"
 #include "progress.hpp"
 
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/evaluation/exhaustive_search.hpp"
-#include "onering/analysis/evaluation/synthetic_sweep.hpp"
+#include "onering/core/error.hpp"
+#include "onering/evaluation/exhaustive_search.hpp"
+#include "onering/evaluation/synthetic_sweep.hpp"
 
 #include <omp.h>
 

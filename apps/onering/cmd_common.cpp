@@ -1,6 +1,6 @@
 #include "cmd_common.hpp"
 
-#include "onering/analysis/error.hpp"
+#include "onering/core/error.hpp"
 
 #include <cstdio>
 #include <cstdlib>

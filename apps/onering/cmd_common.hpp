@@ -1,7 +1,7 @@
 #pragma once
 // Pieces shared by the subcommands: reading the input with the file named in every error.
 
-#include "onering/analysis/io/point_io.hpp"
+#include "onering/core/io/point_io.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -48,7 +48,7 @@ class CsvFile {
 
 }  // namespace onering::cli
 
-#include "onering/analysis/error.hpp"
+#include "onering/core/error.hpp"
 
 namespace onering::cli {
 template <class F>

@@ -3,9 +3,9 @@
 
 #include "commands.hpp"
 
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/io/point_io.hpp"
-#include "onering/analysis/synthetic.hpp"
+#include "onering/core/error.hpp"
+#include "onering/core/io/point_io.hpp"
+#include "onering/evaluation/synthetic.hpp"
 
 #include <cstdio>
 

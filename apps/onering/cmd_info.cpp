@@ -3,7 +3,8 @@
 #include "cmd_common.hpp"
 #include "commands.hpp"
 
-#include "onering/analysis/point_set.hpp"
+#include "onering/analysis/io/analysis_io.hpp"
+#include "onering/core/point_set.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -5,8 +5,8 @@
 #include "progress.hpp"
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/analysis/baselines.hpp"
-#include "onering/analysis/knn_index.hpp"
+#include "onering/evaluation/baselines.hpp"
+#include "onering/core/knn_index.hpp"
 
 #include <omp.h>
 

@@ -2,8 +2,8 @@
 // The subcommands' options as plain structs (filled by main.cpp, the only file that sees CLI11)
 // and their entry points (one cmd_<name>.cpp each). Each returns the process exit code.
 
-#include "onering/analysis/baselines.hpp"
-#include "onering/analysis/evaluation/synthetic_sweep.hpp"
+#include "onering/evaluation/baselines.hpp"
+#include "onering/evaluation/synthetic_sweep.hpp"
 #include "onering/analysis/params.hpp"
 
 #include <cstdint>

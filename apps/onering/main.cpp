@@ -4,8 +4,8 @@
 
 #include "commands.hpp"
 
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/run_control.hpp"
+#include "onering/core/error.hpp"
+#include "onering/core/run_control.hpp"
 
 #include <CLI/CLI.hpp>
 

@@ -2,7 +2,7 @@
 // Progress on stderr for work that takes over a second: a self-updating line on a terminal,
 // a line per 10% otherwise. Silent with --quiet.
 
-#include "onering/analysis/run_control.hpp"
+#include "onering/core/run_control.hpp"
 
 #include <chrono>
 #include <string>

@@ -1,11 +1,11 @@
 #include "onering/analysis/analyze.hpp"
 
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/knn_index.hpp"
+#include "onering/core/error.hpp"
+#include "onering/core/knn_index.hpp"
 
-#include "detail/parallel_for.hpp"
+#include "onering/core/parallel_for.hpp"
 #include "detail/point_search.hpp"
-#include "detail/rng.hpp"
+#include "onering/core/rng.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -65,7 +65,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   const std::size_t kn = std::min(kq, m - 1);  // neighbours fetched per point
 
   const KnnIndex index(merge.unique);
-  const int threads = detail::thread_count(control);
+  const int threads = thread_count(control);
   std::vector<std::unique_ptr<ThreadState>> state(static_cast<std::size_t>(threads));
   for (auto& s : state) s = std::make_unique<ThreadState>(params);
   const bool timed = report && report->measure_stages;
@@ -76,14 +76,14 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::vector<std::uint32_t> ring_flat(m * kn);
   std::vector<std::uint8_t> ring_len(m, 0);
 
-  detail::parallel_for(m, control, [&](std::size_t i, int thread) {
+  parallel_for(m, control, [&](std::size_t i, int thread) {
     ThreadState& ts = *state[static_cast<std::size_t>(thread)];
     const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), kn, ts.idx.data(), ts.d2.data());
     ts.positions.resize(found);
     for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
     if (timed) ts.times.knn += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ts.search.run(merge.unique[i], ts.positions, detail::point_seed(params.seed, merge.first_input[i]), ts.result,
+    ts.search.run(merge.unique[i], ts.positions, point_seed(params.seed, merge.first_input[i]), ts.result,
                   timed ? &ts.times : nullptr);
     const PointResult& r = ts.result;
     u.normals[i] = r.normal;

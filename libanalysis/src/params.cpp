@@ -1,6 +1,6 @@
 #include "onering/analysis/params.hpp"
 
-#include "onering/analysis/error.hpp"
+#include "onering/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,10 +2,10 @@
 // on the synthetic patches of section 7.1 and on whole point sets with known normals.
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/analysis/baselines.hpp"
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/knn_index.hpp"
-#include "onering/analysis/synthetic.hpp"
+#include "onering/evaluation/baselines.hpp"
+#include "onering/core/error.hpp"
+#include "onering/core/knn_index.hpp"
+#include "onering/evaluation/synthetic.hpp"
 
 #include "test_support.hpp"
 

@@ -1,5 +1,5 @@
-#include "onering/analysis/baselines.hpp"
-#include "onering/analysis/error.hpp"
+#include "onering/evaluation/baselines.hpp"
+#include "onering/core/error.hpp"
 
 #include "test_support.hpp"
 

@@ -9,10 +9,10 @@
 // not asserted here but stays visible: the test prints it, `onering bench mesh` reports it as
 // FAIL and docs/evaluation.md lists it with its figures. Everything else is asserted.
 
-#include "onering/analysis/evaluation/estimators.hpp"
-#include "onering/analysis/evaluation/mesh_cases.hpp"
-#include "onering/analysis/evaluation/normal_metrics.hpp"
-#include "onering/analysis/io/mesh_io.hpp"
+#include "onering/evaluation/estimators.hpp"
+#include "onering/evaluation/mesh_cases.hpp"
+#include "onering/evaluation/normal_metrics.hpp"
+#include "onering/evaluation/reference_surface.hpp"
 
 #include <gtest/gtest.h>
 
@@ -60,7 +60,7 @@ TEST(BenchClaims, OursHasALowerRmsErrorThanSvdOnContourAndGradientOfEveryBundled
   MeshCaseParams p;
   p.n = 20000;
   for (const auto& file : bundled_meshes()) {
-    const TriangleMesh mesh = io::read_mesh(file);
+    const ReferenceSurface mesh = read_reference_surface(file);
     for (const MeshVariant v : {MeshVariant::Contour, MeshVariant::Gradient}) {
       const MeshCase c = make_mesh_case(mesh, v, p);
       const KnnIndex index(c.points.positions);

@@ -1,9 +1,9 @@
 // Section 6: sharp edges, corners, boundaries, and the adaptive neighbourhoods of section 6.1.
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/analysis/baselines.hpp"
+#include "onering/evaluation/baselines.hpp"
 #include "onering/analysis/feature_models.hpp"
-#include "onering/analysis/knn_index.hpp"
+#include "onering/core/knn_index.hpp"
 
 #include "test_support.hpp"
 

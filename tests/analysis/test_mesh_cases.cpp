@@ -1,5 +1,5 @@
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/evaluation/mesh_cases.hpp"
+#include "onering/core/error.hpp"
+#include "onering/evaluation/mesh_cases.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,16 +12,16 @@ namespace onering::evaluation {
 namespace {
 
 // Unit cube [0, 1]^3 as six outward quads, plus a vertex (8, the centre) that no face uses.
-TriangleMesh cube_mesh() {
+ReferenceSurface cube_mesh() {
   const std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1},
                                           {1, 0, 1}, {1, 1, 1}, {0, 1, 1}, {0.5, 0.5, 0.5}};
   const std::vector<std::vector<std::uint32_t>> quads = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
                                                          {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
-  return build_triangle_mesh(v, quads);
+  return make_reference_surface(triangulate_polygons(v, quads));
 }
 
 // A latitude-longitude sphere of radius 1 (poles as triangle fans), outward.
-TriangleMesh sphere_mesh(int lat = 24, int lon = 48) {
+ReferenceSurface sphere_mesh(int lat = 24, int lon = 48) {
   std::vector<Eigen::Vector3d> v{{0, 0, 1}};
   for (int i = 1; i < lat; ++i)
     for (int j = 0; j < lon; ++j) {
@@ -36,18 +36,18 @@ TriangleMesh sphere_mesh(int lat = 24, int lon = 48) {
     for (int j = 0; j < lon; ++j) f.push_back({ring(i, j), ring(i + 1, j), ring(i + 1, j + 1), ring(i, j + 1)});
   const auto south = static_cast<std::uint32_t>(v.size() - 1);
   for (int j = 0; j < lon; ++j) f.push_back({south, ring(lat - 1, j + 1), ring(lat - 1, j)});
-  return build_triangle_mesh(v, f);
+  return make_reference_surface(triangulate_polygons(v, f));
 }
 
 // The square [0, 1]^2 in the plane z = 0 as a 10 x 10 grid of quads.
-TriangleMesh square_mesh() {
+ReferenceSurface square_mesh() {
   std::vector<Eigen::Vector3d> v;
   for (int i = 0; i <= 10; ++i)
     for (int j = 0; j <= 10; ++j) v.emplace_back(0.1 * j, 0.1 * i, 0);
   std::vector<std::vector<std::uint32_t>> f;
   for (std::uint32_t i = 0; i < 10; ++i)
     for (std::uint32_t j = 0; j < 10; ++j) f.push_back({i * 11 + j, i * 11 + j + 1, (i + 1) * 11 + j + 1, (i + 1) * 11 + j});
-  return build_triangle_mesh(v, f);
+  return make_reference_surface(triangulate_polygons(v, f));
 }
 
 void expect_unit_truth(const MeshCase& c) {
@@ -76,7 +76,7 @@ TEST(MeshCases, VariantNamesRoundTrip) {
 }
 
 TEST(MeshCases, NormalisedMeshHasUnitDiagonalAboutTheOrigin) {
-  const TriangleMesh m = normalised_mesh(cube_mesh());
+  const ReferenceSurface m = normalised_mesh(cube_mesh());
   EXPECT_NEAR(m.bounding_box_diagonal(), 1.0, 1e-15);
   const double h = 0.5 / std::sqrt(3.0);
   EXPECT_LT((m.positions[0] - Eigen::Vector3d(-h, -h, -h)).norm(), 1e-15);
@@ -84,9 +84,9 @@ TEST(MeshCases, NormalisedMeshHasUnitDiagonalAboutTheOrigin) {
 }
 
 TEST(MeshCases, VerticesAreTheReferencedVerticesWithAreaWeightedNormals) {
-  const TriangleMesh mesh = cube_mesh();
+  const ReferenceSurface mesh = cube_mesh();
   const MeshCase c = make_mesh_case(mesh, MeshVariant::Vertices);
-  const TriangleMesh m = normalised_mesh(mesh);
+  const ReferenceSurface m = normalised_mesh(mesh);
   ASSERT_EQ(c.points.size(), 8u);  // the unused centre vertex is left out
   expect_unit_truth(c);
   for (std::size_t i = 0; i < 8; ++i) {
@@ -121,7 +121,7 @@ TEST(MeshCases, UniformPointsLieOnTheFaceOfTheirNormalInProportionToArea) {
 TEST(MeshCases, NoiseVariantsPerturbTheUniformPointsWithTheirSigma) {
   MeshCaseParams p;
   p.n = 20000;
-  const TriangleMesh mesh = sphere_mesh();
+  const ReferenceSurface mesh = sphere_mesh();
   const MeshCase clean = make_mesh_case(mesh, MeshVariant::Uniform, p);
   for (const MeshVariant v : {MeshVariant::NoiseLow, MeshVariant::NoiseMed, MeshVariant::NoiseHigh}) {
     SCOPED_TRACE(std::string(variant_name(v)));
@@ -227,7 +227,7 @@ TEST(MeshCases, ContourPointsLieOnPlanesEightSpacingsApart) {
 TEST(MeshCases, ContourOnASphereHasAboutNPointsWithTheCrossedTrianglesNormal) {
   MeshCaseParams p;
   p.n = 20000;
-  const TriangleMesh mesh = sphere_mesh();
+  const ReferenceSurface mesh = sphere_mesh();
   const MeshCase c = make_mesh_case(mesh, MeshVariant::Contour, p);
   EXPECT_NEAR(static_cast<double>(c.points.size()) / static_cast<double>(p.n), 1.0, 0.05);
   EXPECT_EQ(c.contours, c.planes_hit);  // one circle per plane on a closed sphere
@@ -240,7 +240,7 @@ TEST(MeshCases, ContourOnASphereHasAboutNPointsWithTheCrossedTrianglesNormal) {
 TEST(MeshCases, AreDeterministicAndDependOnTheSeed) {
   MeshCaseParams p;
   p.n = 3000;
-  const TriangleMesh mesh = sphere_mesh(12, 24);
+  const ReferenceSurface mesh = sphere_mesh(12, 24);
   for (const MeshVariant v : kMeshVariants) {
     SCOPED_TRACE(std::string(variant_name(v)));
     const MeshCase a = make_mesh_case(mesh, v, p), b = make_mesh_case(mesh, v, p);

@@ -1,5 +1,6 @@
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/io/mesh_io.hpp"
+#include "onering/core/error.hpp"
+#include "onering/core/io/mesh_io.hpp"
+#include "onering/evaluation/reference_surface.hpp"
 
 #include "test_support.hpp"
 
@@ -35,7 +36,7 @@ const char* kCubePly =
     "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
     "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n";
 
-void expect_unit_cube(const TriangleMesh& m, const std::string& what) {
+void expect_unit_cube(const ReferenceSurface& m, const std::string& what) {
   SCOPED_TRACE(what);
   ASSERT_EQ(m.vertex_count(), 8u);
   ASSERT_EQ(m.face_count(), 12u);  // six quads, fan-triangulated
@@ -69,9 +70,9 @@ TEST(MeshIo, ReadsTheSameCubeFromOffObjAndPly) {
   test::write_file(dir / "cube.off", kCubeOff);
   test::write_file(dir / "cube.obj", kCubeObj);
   test::write_file(dir / "cube.PLY", kCubePly);  // extension case does not matter
-  const TriangleMesh off = io::read_mesh(dir / "cube.off");
-  const TriangleMesh obj = io::read_mesh(dir / "cube.obj");
-  const TriangleMesh ply = io::read_mesh(dir / "cube.PLY");
+  const ReferenceSurface off = read_reference_surface(dir / "cube.off");
+  const ReferenceSurface obj = read_reference_surface(dir / "cube.obj");
+  const ReferenceSurface ply = read_reference_surface(dir / "cube.PLY");
   expect_unit_cube(off, "off");
   expect_unit_cube(obj, "obj");
   expect_unit_cube(ply, "ply");
@@ -90,7 +91,7 @@ TEST(MeshIo, ReadsBinaryPly) {
   text.append(reinterpret_cast<const char*>(idx), sizeof idx);
   test::TempDir dir;
   test::write_file(dir / "tri.ply", text);
-  const TriangleMesh m = io::read_mesh(dir / "tri.ply");
+  const ReferenceSurface m = read_reference_surface(dir / "tri.ply");
   ASSERT_EQ(m.face_count(), 1u);
   EXPECT_DOUBLE_EQ(m.face_areas[0], 2.0);
   EXPECT_EQ(m.face_normals[0], Eigen::Vector3d(0, 0, 1));
@@ -109,7 +110,7 @@ TEST(MeshIo, AreaWeightedNormalsOfATetrahedronOpposeTheOppositeFace) {
   for (const auto& f : faces) off += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
   test::TempDir dir;
   test::write_file(dir / "tet.off", off);
-  const TriangleMesh m = io::read_mesh(dir / "tet.off");
+  const ReferenceSurface m = read_reference_surface(dir / "tet.off");
   ASSERT_EQ(m.face_count(), 4u);
   for (std::size_t f = 0; f < 4; ++f) {
     const Eigen::Vector3d a = p[faces[f][0]], b = p[faces[f][1]], c = p[faces[f][2]];
@@ -137,7 +138,7 @@ TEST(MeshIo, FanTriangulatesPolygonsAndDropsDegenerateTriangles) {
   off += "5 0 1 2 3 4\n3 5 6 7\n3 5 5 6\n";
   test::TempDir dir;
   test::write_file(dir / "poly.off", off);
-  const TriangleMesh m = io::read_mesh(dir / "poly.off");
+  const ReferenceSurface m = read_reference_surface(dir / "poly.off");
   ASSERT_EQ(m.vertex_count(), 9u);
   EXPECT_EQ(m.face_count(), 3u);
   EXPECT_EQ(m.degenerate_faces_dropped, 2u);
@@ -155,7 +156,7 @@ TEST(MeshIo, KeepsTheFilesVerticesForNonManifoldInput) {
   // three triangles on one edge: OpenMesh's importer would duplicate vertices for two of them
   test::TempDir dir;
   test::write_file(dir / "fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n0 -1 0\n3 0 1 2\n3 0 1 3\n3 0 1 4\n");
-  const TriangleMesh m = io::read_mesh(dir / "fin.off");
+  const ReferenceSurface m = read_reference_surface(dir / "fin.off");
   EXPECT_EQ(m.vertex_count(), 5u);
   ASSERT_EQ(m.face_count(), 3u);
   EXPECT_EQ(m.faces[1], (std::array<std::uint32_t, 3>{0, 1, 3}));
@@ -165,9 +166,11 @@ TEST(MeshIo, KeepsTheFilesVerticesForNonManifoldInput) {
   EXPECT_LT((m.vertex_normals[0] - expected.normalized()).norm(), 1e-12);
 }
 
-void expect_error(const std::filesystem::path& file, const std::string& part) {
+// `read` is io::read_mesh, or read_reference_surface for the checks that need the geometry.
+template <class Read = decltype(&io::read_mesh)>
+void expect_error(const std::filesystem::path& file, const std::string& part, Read read = &io::read_mesh) {
   try {
-    (void)io::read_mesh(file);
+    (void)read(file);
     ADD_FAILURE() << file << ": no error";
   } catch (const InputError& e) {
     const std::string what = e.what();
@@ -197,7 +200,8 @@ TEST(MeshIo, RejectsBadFilesWithOneLineNamingTheFile) {
   test::write_file(dir / "fewer.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   expect_error(dir / "fewer.off", "the header declares 2 faces but the file has 1 face lines");
   test::write_file(dir / "flat.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
-  expect_error(dir / "flat.off", "every face is degenerate");
+  EXPECT_EQ(io::read_mesh(dir / "flat.off").face_count(), 1u);  // a soup keeps every face
+  expect_error(dir / "flat.off", "every face is degenerate", &read_reference_surface);
   test::write_file(dir / "cube.stl", "solid x\nendsolid x\n");
   expect_error(dir / "cube.stl", "unsupported mesh format '.stl'");
   std::string ply = kCubePly;
@@ -213,12 +217,12 @@ TEST(MeshIo, RejectsBadFilesWithOneLineNamingTheFile) {
 
 TEST(MeshIo, WithPositionsRecomputesNormals) {
   const std::vector<std::vector<std::uint32_t>> tri = {{0, 1, 2}};
-  const TriangleMesh m = build_triangle_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, tri);
-  const TriangleMesh tilted = with_positions(m, {{0, 0, 0}, {1, 0, 0}, {0, 1, 1}});
+  const ReferenceSurface m = make_reference_surface(triangulate_polygons({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, tri));
+  const ReferenceSurface tilted = with_positions(m, {{0, 0, 0}, {1, 0, 0}, {0, 1, 1}});
   ASSERT_EQ(tilted.face_count(), 1u);
   EXPECT_LT((tilted.face_normals[0] - Eigen::Vector3d(0, -1, 1).normalized()).norm(), 1e-15);
   EXPECT_NEAR(tilted.face_areas[0], 0.5 * std::sqrt(2.0), 1e-15);
-  const TriangleMesh collapsed = with_positions(m, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}});
+  const ReferenceSurface collapsed = with_positions(m, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}});
   EXPECT_EQ(collapsed.face_count(), 0u);
   EXPECT_EQ(collapsed.degenerate_faces_dropped, 1u);
 }

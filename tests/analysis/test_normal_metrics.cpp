@@ -1,4 +1,4 @@
-#include "onering/analysis/evaluation/normal_metrics.hpp"
+#include "onering/evaluation/normal_metrics.hpp"
 
 #include <gtest/gtest.h>
 

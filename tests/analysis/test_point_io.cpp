@@ -1,5 +1,6 @@
-#include "onering/analysis/io/point_io.hpp"
-#include "onering/analysis/error.hpp"
+#include "onering/analysis/io/analysis_io.hpp"
+#include "onering/core/io/point_io.hpp"
+#include "onering/core/error.hpp"
 
 #include "test_support.hpp"
 

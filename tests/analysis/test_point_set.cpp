@@ -1,4 +1,4 @@
-#include "onering/analysis/point_set.hpp"
+#include "onering/core/point_set.hpp"
 
 #include "test_support.hpp"
 

@@ -1,8 +1,8 @@
 // The synthetic test shapes (paper section 7.1), checked against independent answers: lattice
 // distances counted by hand, the shapes' implicit equations, finite-difference normals, brute-force
 // nearest neighbours and the stated noise bounds.
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/synthetic.hpp"
+#include "onering/core/error.hpp"
+#include "onering/evaluation/synthetic.hpp"
 
 #include <gtest/gtest.h>
 

@@ -13,9 +13,9 @@
 //  - (e) "within 2% of the exhaustive optimum": about a third of the cases are further off.
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/analysis/error.hpp"
-#include "onering/analysis/evaluation/exhaustive_search.hpp"
-#include "onering/analysis/evaluation/synthetic_sweep.hpp"
+#include "onering/core/error.hpp"
+#include "onering/evaluation/exhaustive_search.hpp"
+#include "onering/evaluation/synthetic_sweep.hpp"
 #include "onering/analysis/normal_from_ring.hpp"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // write exist and parse, the claims are all reported, --strict's exit code follows them. No time
 // is asserted.
 
-#include "onering/analysis/io/point_io.hpp"
+#include "onering/core/io/point_io.hpp"
 
 #include "cli_run.hpp"
 #include "test_support.hpp"

@@ -1,6 +1,8 @@
 // The onering command line: exit codes, errors that name file and element and leave no output,
 // and outputs that do not depend on the thread count.
 
+#include "onering/analysis/io/analysis_io.hpp"
+
 #include "cli_run.hpp"
 #include "test_support.hpp"
 

@@ -13,7 +13,7 @@
 #include "onering/analysis/ring_score.hpp"
 #include "onering/analysis/shape_models.hpp"
 
-#include "detail/rng.hpp"
+#include "onering/core/rng.hpp"
 
 #include <Eigen/Core>
 

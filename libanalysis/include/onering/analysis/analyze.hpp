@@ -4,8 +4,8 @@
 
 #include "onering/analysis/params.hpp"
 #include "onering/analysis/point_analysis.hpp"
-#include "onering/analysis/point_set.hpp"
-#include "onering/analysis/run_control.hpp"
+#include "onering/core/point_set.hpp"
+#include "onering/core/run_control.hpp"
 
 #include <Eigen/Core>
 
