@@ -11,8 +11,17 @@ add_library(onering_analysis
   src/ring_score.cpp
   src/shape_models.cpp
   src/feature_models.cpp
+  src/ring_scorer.cpp
   src/confidence.cpp
-  src/detail/point_search.cpp
+  src/local_frame.cpp
+  # the per-point method, one file per stage of figure 2 (src/method/search_state.hpp)
+  src/method/point_search.cpp
+  src/method/initial_pairs.cpp
+  src/method/ring_optimisation.cpp
+  src/method/model_choice.cpp
+  src/method/feature_search.cpp
+  src/method/final_choice.cpp
+  src/method/adaptive_retry.cpp
   src/analyze.cpp
   src/io/analysis_io.cpp
 )

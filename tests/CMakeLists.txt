@@ -27,6 +27,8 @@ add_executable(onering_tests
 )
 target_link_libraries(onering_tests PRIVATE onering_test_support onering::evaluation GTest::gtest_main
                       OpenMP::OpenMP_CXX onering_warnings)
+# Unit tests of internals (RingScorer, the method's stages) include the libraries' src/ headers.
+target_include_directories(onering_tests PRIVATE ${PROJECT_SOURCE_DIR}/libanalysis/src)
 gtest_discover_tests(onering_tests DISCOVERY_TIMEOUT 60)
 target_compile_definitions(onering_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")  # test_bench_claims.cpp
 

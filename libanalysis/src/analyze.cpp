@@ -4,7 +4,7 @@
 #include "onering/core/knn_index.hpp"
 
 #include "onering/core/parallel_for.hpp"
-#include "detail/point_search.hpp"
+#include "method/search_state.hpp"
 #include "onering/core/rng.hpp"
 
 #include <algorithm>
@@ -34,7 +34,7 @@ struct ThreadState {
     positions.reserve(kmax);
     result.ring.reserve(kmax);
   }
-  detail::PointSearch search;
+  method::SearchState search;
   std::vector<std::uint32_t> idx;
   std::vector<double> d2;
   std::vector<Eigen::Vector3d> positions;
@@ -46,9 +46,9 @@ struct ThreadState {
 PointResult analyze_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> neighbours,
                                   const AnalysisParams& params, std::uint64_t point_seed, StageTimes* times) {
   params.validate();
-  detail::PointSearch search(params);
+  method::SearchState search(params);
   PointResult r;
-  search.run(d, neighbours, point_seed, r, times);
+  method::analyse_point(search, d, neighbours, point_seed, r, times);
   return r;
 }
 
@@ -83,8 +83,8 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     ts.positions.resize(found);
     for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
     if (timed) ts.times.knn += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ts.search.run(merge.unique[i], ts.positions, point_seed(params.seed, merge.first_input[i]), ts.result,
-                  timed ? &ts.times : nullptr);
+    method::analyse_point(ts.search, merge.unique[i], ts.positions, point_seed(params.seed, merge.first_input[i]),
+                          ts.result, timed ? &ts.times : nullptr);
     const PointResult& r = ts.result;
     u.normals[i] = r.normal;
     u.shape[i] = r.shape;

@@ -44,6 +44,13 @@ bool inside_ring(const TangentProjection& proj, const RingMembers& ring, std::si
 }
 }  // namespace
 
+bool same_members(const RingMembers& a, const RingMembers& b) {
+  if (a.size() != b.size()) return false;
+  for (const int x : a)  // rings are small: a linear search beats sorting copies
+    if (std::find(b.begin(), b.end(), x) == b.end()) return false;
+  return true;
+}
+
 double ccw_angle(double a, double b) {
   // a, b in [-pi, pi]: one correction suffices
   const double d = b - a;

@@ -1,6 +1,7 @@
 // Section 4.1: the one-ring score e_p (eqs. 1-5) and its incremental form.
 
 #include "onering/analysis/ring_score.hpp"
+#include "ring_scorer.hpp"  // internal: tests reach it through the library's src/
 
 #include <gtest/gtest.h>
 

@@ -5,6 +5,7 @@
 // so a fit allocates nothing, whatever k is.
 #include "onering/evaluation/baselines.hpp"
 
+#include "onering/analysis/local_frame.hpp"
 #include "onering/core/error.hpp"
 #include "onering/core/parallel_for.hpp"
 
@@ -50,13 +51,6 @@ struct TableNeighbourhood {
   [[nodiscard]] double weight(std::size_t j) const { return w == nullptr ? 1.0 : w[j]; }
 };
 
-// Largest-magnitude component positive; ties go to the first such component.
-Eigen::Vector3d canonical_sign(const Eigen::Vector3d& n) {
-  int best = 0;
-  for (int c = 1; c < 3; ++c)
-    if (std::abs(n[c]) > std::abs(n[best])) best = c;
-  return n[best] < 0 ? Eigen::Vector3d(-n) : n;
-}
 
 struct PlaneFit {
   bool defined = false;

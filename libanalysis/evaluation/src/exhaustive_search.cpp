@@ -3,6 +3,7 @@
 #include "onering/evaluation/exhaustive_search.hpp"
 
 #include "onering/analysis/analyze.hpp"
+#include "onering/analysis/local_frame.hpp"
 #include "onering/core/error.hpp"
 #include "onering/evaluation/synthetic_sweep.hpp"
 #include "onering/analysis/normal_from_ring.hpp"
@@ -46,13 +47,7 @@ void order_by_angle(const TangentProjection& proj, RingMembers& ring) {
 // The normal of the plane through d that fits the members best: the smallest singular vector of
 // their offsets from d.
 Eigen::Vector3d plane_normal(const Neighbourhood& q, const RingMembers& ring) {
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const int j : ring) {
-    const Eigen::Vector3d& o = q.offset[static_cast<std::size_t>(j)];
-    scatter += o * o.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-  return eig.eigenvectors().col(0);
+  return local_frame(q.offset, ring).axes[0];
 }
 
 // min_s e_s at the unoriented normal: the better of n and -n. The models are meant to be symmetric
@@ -61,12 +56,6 @@ Eigen::Vector3d plane_normal(const Neighbourhood& q, const RingMembers& ring) {
 // (docs/decisions.md, "Normal sign"), so neither the optimum nor the heuristic pays for it.
 double unoriented_shape_score(const Neighbourhood& q, const Eigen::Vector3d& n, const AnalysisParams& params) {
   return std::min(fit_shape_models(q, n, params).best_score(), fit_shape_models(q, -n, params).best_score());
-}
-
-bool same_members(RingMembers a, RingMembers b) {
-  std::sort(a.begin(), a.end());
-  std::sort(b.begin(), b.end());
-  return a == b;
 }
 
 // The working memory of one search.
@@ -143,12 +132,9 @@ ExhaustiveResult exhaustive_ring_search(const Eigen::Vector3d& d, std::span<cons
   ExhaustiveResult out;
   if (k < 3) return out;
   // The heuristic's starting normals: the singular vectors of Q - d.
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& o : s.ring_q.offset) scatter += o * o.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const LocalFrame frame = local_frame(s.ring_q.offset);
   // Start 4: the plane through d fitted to the subset itself (filled per subset).
-  std::array<Eigen::Vector3d, 4> starts{eig.eigenvectors().col(0), eig.eigenvectors().col(1),
-                                        eig.eigenvectors().col(2), Eigen::Vector3d::UnitZ()};
+  std::array<Eigen::Vector3d, 4> starts{frame.axes[0], frame.axes[1], frame.axes[2], Eigen::Vector3d::UnitZ()};
 
   ScoredRing subset_best;
   RingMembers members;

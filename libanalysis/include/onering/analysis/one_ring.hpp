@@ -20,6 +20,9 @@ namespace onering {
 /// Indices into Q, in counter-clockwise order about the projection normal.
 using RingMembers = std::vector<int>;
 
+/// True when two rings hold the same members (in any order). \pre neither repeats a member.
+bool same_members(const RingMembers& a, const RingMembers& b);
+
 /// Counter-clockwise angle from direction angle a to direction angle b, in (0, 2 pi].
 double ccw_angle(double a, double b);
 
