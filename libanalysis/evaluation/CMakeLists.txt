@@ -2,11 +2,13 @@
 # the exhaustive search, mesh cases and metrics. The CLI and the tests link it; the method never does.
 add_library(onering_evaluation
   src/synthetic.cpp
+  src/synthetic_patterns.cpp
   src/baselines.cpp
   src/reference_surface.cpp
   src/synthetic_sweep.cpp
   src/exhaustive_search.cpp
   src/mesh_cases.cpp
+  src/contour_sampling.cpp
   src/normal_metrics.cpp
   src/estimators.cpp
 )

@@ -118,6 +118,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     out.confidence[i] = u.confidence[r];
     out.status[i] = u.status[r];
     out.k_used[i] = u.k_used[r];
+    out.first_of[i] = merge.first_input[r];
     std::copy_n(ring_flat.begin() + static_cast<std::ptrdiff_t>(r * kn), ring_len[r],
                 out.rings.indices.begin() + static_cast<std::ptrdiff_t>(out.rings.offsets[i]));
   }

@@ -49,6 +49,9 @@ void PointAnalysis::resize(std::size_t n) {
   confidence.assign(n, 0.0);
   status.assign(n, PointStatus::Ok);
   k_used.assign(n, 0);
+  first_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) first_of[i] = static_cast<std::uint32_t>(i);
+  duplicates_merged = 0;
 }
 
 }  // namespace onering

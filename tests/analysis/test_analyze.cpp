@@ -263,6 +263,15 @@ TEST(Analyze, DuplicatesShareTheirRepresentativesResultAndNeverAppearInRings) {
     for (std::uint32_t m : a.rings.ring(n + i)) EXPECT_NE(ps.positions[m], ps.positions[n + i]);
   }
   for (std::uint32_t m : a.rings.indices) EXPECT_LT(m, n);  // rings refer to first occurrences
+  // The mapping: every copy names the first point at its position (found here by brute force).
+  ASSERT_EQ(a.first_of.size(), n + 200);
+  for (std::size_t i = 0; i < n + 200; ++i) {
+    std::size_t first = i;
+    for (std::size_t j = 0; j < i && first == i; ++j)
+      if (ps.positions[j] == ps.positions[i]) first = j;
+    EXPECT_EQ(a.first_of[i], first) << i;
+    EXPECT_EQ(a.is_distinct(i), first == i);
+  }
 }
 
 TEST(Analyze, DegenerateNeighbourhoodsGiveADefinedResultWithZeroConfidence) {

@@ -2,6 +2,7 @@
 /// \file analyze.hpp
 /// The one entry point of the analysis (paper sections 3-6), and the same for one neighbourhood.
 
+#include "onering/analysis/analysis_report.hpp"
 #include "onering/analysis/params.hpp"
 #include "onering/analysis/point_analysis.hpp"
 #include "onering/core/point_set.hpp"
@@ -15,25 +16,6 @@
 #include <vector>
 
 namespace onering {
-
-/// Time spent per stage, summed over threads, in seconds (the paper's table 2 columns).
-struct StageTimes {
-  double model = 0;       ///< fitting shape models
-  double logic = 0;       ///< everything else: search control, removal choices, bookkeeping
-  double one_ring = 0;    ///< projecting Q and building one-rings
-  double validation = 0;  ///< validating (P, n) pairs
-  double normal = 0;      ///< normals from one-rings
-  double knn = 0;         ///< neighbour search (not in the paper's table)
-  [[nodiscard]] double total() const { return model + logic + one_ring + validation + normal; }
-  StageTimes& operator+=(const StageTimes& o);
-};
-
-/// Extra, optional outputs of analyze().
-struct AnalysisReport {
-  StageTimes times;               ///< filled only when `measure_stages` was set
-  bool measure_stages = false;    ///< set before the call to time the stages (costs a few %)
-  std::array<std::size_t, 3> status_count{};  ///< points per PointStatus
-};
 
 /// Analyses every point of `points` (section 3): normal, one-ring, shape class, feature size,
 /// noise score, one-ring score and confidence. Exact duplicates are analysed once and share the

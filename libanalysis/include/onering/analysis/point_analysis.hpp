@@ -57,10 +57,16 @@ struct PointAnalysis {
   std::vector<PointStatus> status;       ///< N statuses
   std::vector<std::uint8_t> k_used;      ///< N neighbourhood sizes finally used (section 6.1 may change k)
 
+  /// N entries: the input index of the first input point at the same position (i itself for a
+  /// point that is not an exact copy of an earlier one). Copies share that point's results, and
+  /// consumers that need distinct points (soups, meshes) use the points with first_of[i] == i.
+  std::vector<std::uint32_t> first_of;
   std::size_t duplicates_merged = 0;     ///< input points that were exact copies of an earlier point
 
   [[nodiscard]] std::size_t size() const { return normals.size(); }
-  /// Resizes every array to n points (rings left empty).
+  /// True when input point i is the first at its position.
+  [[nodiscard]] bool is_distinct(std::size_t i) const { return first_of.empty() || first_of[i] == i; }
+  /// Resizes every array to n points (rings left empty, every point its own first_of).
   void resize(std::size_t n);
 };
 

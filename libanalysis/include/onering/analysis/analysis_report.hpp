@@ -1,0 +1,30 @@
+#pragma once
+/// \file analysis_report.hpp
+/// What analyze() can report besides its results: time per stage (the paper's table 2) and the
+/// count of points per PointStatus.
+
+#include <array>
+#include <cstddef>
+
+namespace onering {
+
+/// Time spent per stage, summed over threads, in seconds (the paper's table 2 columns).
+struct StageTimes {
+  double model = 0;       ///< fitting shape models
+  double logic = 0;       ///< everything else: search control, removal choices, bookkeeping
+  double one_ring = 0;    ///< projecting Q and building one-rings
+  double validation = 0;  ///< validating (P, n) pairs
+  double normal = 0;      ///< normals from one-rings
+  double knn = 0;         ///< neighbour search (not in the paper's table)
+  [[nodiscard]] double total() const { return model + logic + one_ring + validation + normal; }
+  StageTimes& operator+=(const StageTimes& o);
+};
+
+/// Extra, optional outputs of analyze().
+struct AnalysisReport {
+  StageTimes times;               ///< filled only when `measure_stages` was set
+  bool measure_stages = false;    ///< set before the call to time the stages (costs a few %)
+  std::array<std::size_t, 3> status_count{};  ///< points per PointStatus
+};
+
+}  // namespace onering
