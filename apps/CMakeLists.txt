@@ -11,6 +11,9 @@ add_executable(onering
   onering/cmd_generate.cpp
   onering/cmd_bench_synthetic.cpp
   onering/cmd_bench_mesh.cpp
+  onering/cmd_bench_noise.cpp
+  onering/bench_report.cpp
+  onering/bench_scoring.cpp
 )
 target_compile_definitions(onering PRIVATE ONERING_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(onering PRIVATE ONERING_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")  # plot_synthetic.py

@@ -4,8 +4,8 @@
 #include "commands.hpp"
 #include "progress.hpp"
 
-#include "onering/analysis/io/analysis_io.hpp"
 #include "onering/analysis/analyze.hpp"
+#include "onering/analysis/io/analysis_io.hpp"
 
 #include <array>
 #include <cstdio>
@@ -18,7 +18,8 @@ int run_analyze(const AnalyzeOptions& o) {
   PointAnalysis result;
   {
     Progress progress("analyze", o.common.quiet);
-    result = with_file_context(o.input, [&] { return analyze(in.points, o.params, progress.control(o.common.threads)); });
+    result =
+        with_file_context(o.input, [&] { return analyze(in.points, o.params, progress.control(o.common.threads)); });
   }
   io::WriteOptions wo;
   wo.ascii = o.ascii;

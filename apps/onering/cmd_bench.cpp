@@ -2,12 +2,13 @@
 // machine, per-stage times of the analysis (the paper's table 2) and ratios to the SVD baseline
 // measured in the same run. A benchmark, not a test: nothing here asserts a time.
 
+#include "bench_report.hpp"
 #include "cmd_common.hpp"
 #include "commands.hpp"
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/evaluation/baselines.hpp"
 #include "onering/core/knn_index.hpp"
+#include "onering/evaluation/baselines.hpp"
 
 #include <malloc.h>
 #include <omp.h>
@@ -16,10 +17,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <numbers>
 #include <cstring>
+#include <fstream>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -98,13 +99,7 @@ int run_bench(const BenchOptions& o) {
   RunControl rc;
   rc.threads = threads;
   std::printf("onering bench: %s, %d thread(s) of %d cores, %s build\n", cpu_model().c_str(), threads,
-              omp_get_num_procs(),
-#ifdef NDEBUG
-              "optimised"
-#else
-              "debug"
-#endif
-  );
+              omp_get_num_procs(), build_kind());
   const bool cube = o.surface == "cube";
   std::printf("surface: %s; k = %d; features %s; times are the best of %d run(s)\n\n",
               cube ? "unit cube, uniform on its faces" : "torus R = 1, r = 0.4, uniform by area", o.params.k,
@@ -158,9 +153,10 @@ int run_bench(const BenchOptions& o) {
       (void)analyze(pts, o.params, rc, &report);
       const StageTimes& s = report.times;
       const double per = 1e6 / static_cast<double>(n);
-      std::printf("  stages (thread-seconds, us/point): model %.2f  logic %.2f  one-ring %.2f  validation %.2f  "
-                  "normal %.2f  kNN %.2f\n",
-                  s.model * per, s.logic * per, s.one_ring * per, s.validation * per, s.normal * per, s.knn * per);
+      std::printf(
+          "  stages (thread-seconds, us/point): model %.2f  logic %.2f  one-ring %.2f  validation %.2f  "
+          "normal %.2f  kNN %.2f\n",
+          s.model * per, s.logic * per, s.one_ring * per, s.validation * per, s.normal * per, s.knn * per);
       std::printf("  peak memory above the input: %.0f bytes/point (%.1f MiB)\n",
                   1024.0 * static_cast<double>(peak > rss_before ? peak - rss_before : 0) / static_cast<double>(n),
                   static_cast<double>(peak > rss_before ? peak - rss_before : 0) / 1024.0);

@@ -4,6 +4,7 @@
 // The claims are stated as the paper states them; a claim that does not hold is printed as FAIL
 // with its figures (and --strict then exits 1).
 
+#include "bench_report.hpp"
 #include "cmd_common.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
@@ -24,7 +25,6 @@
 #include <string>
 #include <vector>
 
-
 namespace onering::cli {
 
 namespace {
@@ -34,23 +34,11 @@ using evaluation::SampleFilter;
 using synthetic::Pattern;
 using synthetic::Shape;
 
-constexpr const char* kPython = "/usr/bin/python3";
-
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
 std::string g6(double x) { return fmt("%.6g", x); }
 std::string f3(double x) { return fmt("%.3f", x); }
 std::string f4(double x) { return fmt("%.4f", x); }
 
 std::string class_name(ShapeClass c) { return std::string(shape_name(c)); }
-
-struct Claim {
-  std::string id, text, figures;
-  bool pass = false;
-};
 
 double dot_mean(const evaluation::SweepResult& r, Method m, const SampleFilter& f) {
   return evaluation::dot_statistics(r, m, f).mean;
@@ -63,9 +51,14 @@ SampleFilter of_shape(Shape s, int boundary) {
   return f;
 }
 
-
 // ---------------------------------------------------------------------------------------------
-// The claims of sections 7.1 and 7.3, each as printed, with the figures that decide it.
+// The claims of sections 7.1 and 7.3, each as printed, with the figures that decide it. Each
+// starts as PASS and fails on the first figure that breaks it.
+
+constexpr Claim::Status kPass = Claim::Status::Pass;
+void require(Claim& c, bool ok) {
+  if (!ok) c.status = Claim::Status::Fail;
+}
 
 std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std::vector<evaluation::CurvePoint>& curves,
                                 const evaluation::GapResult& gaps) {
@@ -74,13 +67,13 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
   const bool interior = sweep.params.interior, boundary = sweep.params.boundary;
 
   if (interior) {  // (a)
-    Claim c{"a", "for noise <= 0.5 ours has mean |dot| > 0.95 for every interior shape", "", true};
+    Claim c{"a", "for noise <= 0.5 ours has mean |dot| > 0.95 for every interior shape", "", kPass};
     double lowest = 2;
     for (const Shape s : shapes) {
       SampleFilter f = of_shape(s, 0);
       f.max_tangential = f.max_normal = 0.5 + 1e-9;
       const double m = dot_mean(sweep, Method::Ours, f);
-      c.pass = c.pass && m > 0.95;
+      require(c, m > 0.95);
       lowest = std::min(lowest, m);
       c.figures += std::string(c.figures.empty() ? "" : ", ") + std::string(synthetic::shape_name(s)) + " " + f3(m);
     }
@@ -88,9 +81,9 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
     claims.push_back(c);
   }
   if (interior) {  // (b) and (g): mean and spread against every baseline, non-flat interior shapes
-    Claim b{"b", "ours beats SVD, quadratic and cubic on mean |dot| for every non-flat interior shape", "", true};
-    Claim g{"g", "for every non-flat interior shape the baselines' standard deviation of |dot| is higher than ours",
-            "", true};
+    Claim b{"b", "ours beats SVD, quadratic and cubic on mean |dot| for every non-flat interior shape", "", kPass};
+    Claim g{"g", "for every non-flat interior shape the baselines' standard deviation of |dot| is higher than ours", "",
+            kPass};
     for (const Shape s : shapes) {
       if (s == Shape::Flat) continue;
       const SampleFilter f = of_shape(s, 0);
@@ -102,8 +95,8 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
         if (st.mean > best_mean) best_mean = st.mean, best_name = std::string(evaluation::method_name(m));
         if (st.sd < lowest_sd) lowest_sd = st.sd, lowest_name = std::string(evaluation::method_name(m));
       }
-      b.pass = b.pass && ours.mean > best_mean;
-      g.pass = g.pass && ours.sd < lowest_sd;
+      require(b, ours.mean > best_mean);
+      require(g, ours.sd < lowest_sd);
       const std::string name(synthetic::shape_name(s));
       b.figures += std::string(b.figures.empty() ? "" : ", ") + name + " " + f3(ours.mean) + " vs " + best_name + " " +
                    f3(best_mean);
@@ -116,7 +109,7 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
     claims.push_back(g);
   }
   if (interior) {  // (c)
-    Claim c{"c", "grid/hex interior one-rings have 8/6 points (noise-free samples, every shape)", "", true};
+    Claim c{"c", "grid/hex interior one-rings have 8/6 points (noise-free samples, every shape)", "", kPass};
     for (const Pattern p : {Pattern::Grid, Pattern::Hexagonal}) {
       const int want = p == Pattern::Grid ? 8 : 6;
       std::size_t n = 0, ok = 0;
@@ -132,17 +125,19 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
         }
       }
       if (n == 0) continue;
-      c.pass = c.pass && ok == n;
+      require(c, ok == n);
       c.figures += std::string(c.figures.empty() ? "" : "; ") + std::string(synthetic::pattern_name(p)) + ": " +
                    std::to_string(ok) + "/" + std::to_string(n) + " with " + std::to_string(want) +
                    (wrong.empty() ? "" : " (others: " + wrong + ")");
     }
-    if (c.figures.empty()) c.figures = "no noise-free lattice samples in this run", c.pass = false;
+    if (c.figures.empty()) c.figures = "no noise-free lattice samples in this run", c.status = Claim::Status::Fail;
     claims.push_back(c);
   }
   {  // (d)
-    Claim c{"d", "except the boundary corner and saddle cases, ours has mean |dot| > 0.95 (every point of the "
-                 "curves of figures 6 and 7)", "", true};
+    Claim c{"d",
+            "except the boundary corner and saddle cases, ours has mean |dot| > 0.95 (every point of the "
+            "curves of figures 6 and 7)",
+            "", kPass};
     const evaluation::CurvePoint* worst = nullptr;
     std::size_t below = 0, total = 0;
     for (const evaluation::CurvePoint& p : curves) {
@@ -152,30 +147,29 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
       if (p.dot.mean <= 0.95) ++below;
       if (!worst || p.dot.mean < worst->dot.mean) worst = &p;
     }
-    c.pass = below == 0 && total > 0;
+    c.status = Claim::verdict(below == 0 && total > 0);
     if (worst)
       c.figures = std::to_string(below) + " of " + std::to_string(total) + " curve points <= 0.95; lowest " +
                   f3(worst->dot.mean) + " (" + std::string(synthetic::shape_name(worst->shape)) + ", " +
                   (worst->boundary ? "boundary" : "interior") + ", " +
-                  std::string(evaluation::noise_name(worst->kind)) +
-                  " noise " + fmt("%.2g", worst->level) + ")";
+                  std::string(evaluation::noise_name(worst->kind)) + " noise " + fmt("%.2g", worst->level) + ")";
     claims.push_back(c);
   }
   if (!gaps.cases.empty()) {  // (e)
     const evaluation::GapSummary s = evaluation::summarise(gaps);
-    Claim c{"e", "the heuristic's score is within 2% of the exhaustive optimum (paper: mean 0.88%, variance 0.5%)",
-            "", s.compared > 0 && s.within_2_percent == s.compared};
+    Claim c{"e", "the heuristic's score is within 2% of the exhaustive optimum (paper: mean 0.88%, variance 0.5%)", "",
+            Claim::verdict(s.compared > 0 && s.within_2_percent == s.compared)};
     c.figures = std::to_string(s.within_2_percent) + "/" + std::to_string(s.compared) +
                 " cases within 2%; relative gap mean " + fmt("%.2f", 100 * s.mean_rel) + "%, sd " +
                 fmt("%.2f", 100 * s.sd_rel) + "%, max " + fmt("%.2f", 100 * s.max_rel) + "%; absolute gap mean " +
-                g6(s.mean_abs) + ", max " + g6(s.max_abs) +
-                "; k = " + std::to_string(gaps.params.k) + ", epsilon " + g6(gaps.params.epsilon);
+                g6(s.mean_abs) + ", max " + g6(s.max_abs) + "; k = " + std::to_string(gaps.params.k) + ", epsilon " +
+                g6(gaps.params.epsilon);
     if (s.compared != s.cases) c.figures += "; " + std::to_string(s.cases - s.compared) + " cases without a ring";
     claims.push_back(c);
   }
   {  // (f)
     Claim c{"f", "for the flat shape the baselines are comparable to ours (each mean |dot| within 0.02 of ours)", "",
-            true};
+            kPass};
     bool any = false;
     for (const int b : {0, 1}) {
       if ((b == 0 && !interior) || (b == 1 && !boundary)) continue;
@@ -186,16 +180,18 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
       c.figures += std::string(c.figures.empty() ? "" : "; ") + (b ? "boundary" : "interior") + ": ours " + f4(ours);
       for (const Method m : {Method::Svd, Method::Quadratic, Method::Cubic}) {
         const double v = dot_mean(sweep, m, f);
-        c.pass = c.pass && std::abs(v - ours) <= 0.02;
+        require(c, std::abs(v - ours) <= 0.02);
         c.figures += ", " + std::string(evaluation::method_name(m)) + " " + f4(v);
       }
     }
-    c.pass = c.pass && any;
+    require(c, any);
     claims.push_back(c);
   }
   if (interior) {  // (h)
-    Claim c{"h", "except for extreme noise (> 0.8) ours returns the expected shape (>= 90% of the interior samples "
-                 "of every shape)", "", true};
+    Claim c{"h",
+            "except for extreme noise (> 0.8) ours returns the expected shape (>= 90% of the interior samples "
+            "of every shape)",
+            "", kPass};
     SampleFilter f;
     f.boundary = 0;
     f.max_tangential = f.max_normal = 0.8 + 1e-9;
@@ -204,7 +200,7 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
       const std::size_t n = m.row_total(s);
       if (n == 0) continue;
       const double frac = static_cast<double>(m.of(s, synthetic::expected_class(s))) / static_cast<double>(n);
-      c.pass = c.pass && frac >= 0.9;
+      require(c, frac >= 0.9);
       c.figures += std::string(c.figures.empty() ? "" : ", ") + std::string(synthetic::shape_name(s)) + " " +
                    fmt("%.0f", 100 * frac) + "%";
     }
@@ -219,9 +215,10 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
 std::string position_name(bool boundary) { return boundary ? "boundary" : "interior"; }
 
 void write_samples(const std::filesystem::path& dir, const evaluation::SweepResult& r) {
-  CsvFile csv(dir / "samples.csv",
-          "shape,pattern,position,tangential,normal,repeat,seed,points,method,abs_dot,seconds,truth,found,ring_size,"
-          "status,confidence");
+  CsvFile csv(
+      dir / "samples.csv",
+      "shape,pattern,position,tangential,normal,repeat,seed,points,method,abs_dot,seconds,truth,found,ring_size,"
+      "status,confidence");
   for (const evaluation::SweepSample& x : r.samples)
     for (const Method m : evaluation::kMethods) {
       const auto i = static_cast<std::size_t>(m);
@@ -251,7 +248,7 @@ void write_confusion(const std::filesystem::path& file, const evaluation::Confus
   for (int c = 0; c < kShapeClassCount; ++c) header << ',' << shape_name(static_cast<ShapeClass>(c));
   header << ",total,correct_fraction";
   CsvFile csv(file, header.str(),
-          "# rows: the true shape; columns: our class (boundary: the Boundary label of section 6)\n");
+              "# rows: the true shape; columns: our class (boundary: the Boundary label of section 6)\n");
   for (const Shape s : shapes) {
     std::ostringstream line;
     line << synthetic::shape_name(s);
@@ -265,11 +262,12 @@ void write_confusion(const std::filesystem::path& file, const evaluation::Confus
 }
 
 void write_exhaustive(const std::filesystem::path& dir, const evaluation::GapResult& g) {
-  CsvFile csv(dir / "exhaustive.csv",
-          "shape,pattern,tangential,normal,repeat,seed,k,subsets,valid_rings,optimum_found,heuristic_found,"
-          "heuristic_valid,optimum_ring_score,optimum_shape_score,optimum,heuristic_ring_score,heuristic_shape_score,"
-          "heuristic,abs_gap,rel_gap,optimum_ring_size,heuristic_ring_size,same_ring,normal_dot,seconds",
-          "# section 7.3: rel_gap = (heuristic - optimum) / (optimum + " + g6(g.params.epsilon) + ")\n");
+  CsvFile csv(
+      dir / "exhaustive.csv",
+      "shape,pattern,tangential,normal,repeat,seed,k,subsets,valid_rings,optimum_found,heuristic_found,"
+      "heuristic_valid,optimum_ring_score,optimum_shape_score,optimum,heuristic_ring_score,heuristic_shape_score,"
+      "heuristic,abs_gap,rel_gap,optimum_ring_size,heuristic_ring_size,same_ring,normal_dot,seconds",
+      "# section 7.3: rel_gap = (heuristic - optimum) / (optimum + " + g6(g.params.epsilon) + ")\n");
   for (const evaluation::GapCase& c : g.cases)
     csv.row(synthetic::shape_name(c.shape), synthetic::pattern_name(c.pattern), g6(c.tangential), g6(c.normal),
             c.repeat, c.seed, g.params.k, c.subsets, c.valid_rings, int{c.optimum_found}, int{c.heuristic_found},
@@ -284,20 +282,15 @@ struct PaperStage {
   const char* name;
   double mean, sd;
 };
-constexpr PaperStage kPaperStages[] = {{"total", 17.6, 5.1},     {"model", 1.5, 2.3},      {"logic", 3.2, 1.2},
-                                       {"one_ring", 4.0, 1.1},   {"validation", 4.3, 1.6}, {"normal", 4.5, 4.0}};
+constexpr PaperStage kPaperStages[] = {{"total", 17.6, 5.1},   {"model", 1.5, 2.3},      {"logic", 3.2, 1.2},
+                                       {"one_ring", 4.0, 1.1}, {"validation", 4.3, 1.6}, {"normal", 4.5, 4.0}};
 
 void write_timings(const std::filesystem::path& dir, const evaluation::StageStatistics& st, std::size_t samples,
                    int threads) {
   std::string comment = "# table 2: time per point in ms over " + std::to_string(samples) +
                         " interior samples, mean and sd; machine: " + cpu_model() + ", " +
                         std::to_string(omp_get_num_procs()) + " cores, " + std::to_string(threads) +
-                        " thread(s) running samples in parallel, " +
-#ifdef NDEBUG
-                        "optimised build\n";
-#else
-                        "debug build\n";
-#endif
+                        " thread(s) running samples in parallel, " + build_kind() + " build\n";
   comment += "# paper: Pentium M 1.5 GHz, 768 MB; svd/quadratic/cubic/ours_call are whole calls (no paper value)\n";
   CsvFile csv(dir / "timings.csv", "stage,mean_ms,sd_ms,paper_mean_ms,paper_sd_ms", comment);
   const evaluation::MeanSd* ours[] = {&st.total, &st.model, &st.logic, &st.one_ring, &st.validation, &st.normal};
@@ -310,39 +303,6 @@ void write_timings(const std::filesystem::path& dir, const evaluation::StageStat
             g6(1e3 * t.sd), "", "");
   }
   csv.close();
-}
-
-void write_claims(const std::filesystem::path& dir, const std::vector<Claim>& claims) {
-  CsvFile csv(dir / "claims.csv", "id,status,claim,figures");
-  auto quote = [](const std::string& s) {
-    std::string q = "\"";
-    for (const char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return q + "\"";
-  };
-  for (const Claim& c : claims) csv.row(c.id, c.pass ? "PASS" : "FAIL", quote(c.text), quote(c.figures));
-  csv.close();
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-// Draws fig6.png and fig7.png with matplotlib when it is there; else says how. True when drawn.
-bool plot(const std::filesystem::path& dir, bool quiet) {
-  const std::filesystem::path script = find_script("plot_synthetic.py");
-  const std::string cmd = std::string(kPython) + " " + shell_quote(script.string()) + " " + shell_quote(dir.string());
-  const bool have = std::system((std::string(kPython) + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) == 0 &&
-                    std::filesystem::is_regular_file(script);
-  if (!have) {
-    std::printf("plots: matplotlib (Debian: python3-matplotlib) or %s not found; draw them with:\n  %s\n",
-                script.string().c_str(), cmd.c_str());
-    return false;
-  }
-  const int rc = std::system((cmd + (quiet ? " >/dev/null 2>&1" : " 1>&2")).c_str());
-  if (rc != 0) std::printf("plots: '%s' failed (exit %d)\n", cmd.c_str(), rc);
-  return rc == 0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -388,9 +348,7 @@ void print_means(const evaluation::SweepResult& r) {
 int run_bench_synthetic(const SyntheticBenchOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const int threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec || !std::filesystem::is_directory(o.out)) throw InputError(o.out.string() + ": cannot create the folder");
+  make_output_dir(o.out);
 
   // The sweep of section 7.1: the paper's 11 x 11 noise levels (3 samples each), or 3 x 3 for --quick
   // (5 samples each).
@@ -409,18 +367,13 @@ int run_bench_synthetic(const SyntheticBenchOptions& o) {
   gp.curvature = o.curvature;
 
   std::printf("onering bench synthetic%s: %s, %d thread(s) of %d cores, %s build\n", o.quick ? " --quick" : "",
-              cpu_model().c_str(), threads, omp_get_num_procs(),
-#ifdef NDEBUG
-              "optimised"
-#else
-              "debug"
-#endif
-  );
-  std::printf("section 7.1: %zu shapes x %zu patterns x %s x %zu x %zu noise levels x %d = %zu samples; k = %d, "
-              "shape_k = %d, features %s, curvature %g, contours %d x %d\n",
-              sp.shapes.size(), sp.patterns.size(), "{interior, boundary}", sp.tangential_levels.size(),
-              sp.normal_levels.size(), sp.repeats, sp.sample_count(), sp.analysis.k, sp.analysis.shape_k,
-              features_name(sp.analysis.features).c_str(), sp.curvature, sp.contour_samples, sp.contour_count);
+              cpu_model().c_str(), threads, omp_get_num_procs(), build_kind());
+  std::printf(
+      "section 7.1: %zu shapes x %zu patterns x %s x %zu x %zu noise levels x %d = %zu samples; k = %d, "
+      "shape_k = %d, features %s, curvature %g, contours %d x %d\n",
+      sp.shapes.size(), sp.patterns.size(), "{interior, boundary}", sp.tangential_levels.size(),
+      sp.normal_levels.size(), sp.repeats, sp.sample_count(), sp.analysis.k, sp.analysis.shape_k,
+      features_name(sp.analysis.features).c_str(), sp.curvature, sp.contour_samples, sp.contour_count);
 
   evaluation::SweepResult sweep;
   {
@@ -453,20 +406,20 @@ int run_bench_synthetic(const SyntheticBenchOptions& o) {
   for (const evaluation::SweepSample& x : sweep.samples) interior_samples += !x.boundary;
   write_timings(o.out, st, interior_samples, threads);
   const std::vector<Claim> claims = check_claims(sweep, curves, gaps);
-  write_claims(o.out, claims);
-  const bool plotted = plot(o.out, o.common.quiet);
+  const bool plotted = run_plot_script("plot_synthetic.py", o.out, o.common.quiet, "plots");
 
   // Summary.
   print_means(sweep);
   const evaluation::GapSummary gs = evaluation::summarise(gaps);
-  std::printf("\nsection 7.3, heuristic vs exhaustive optimum of e_p + min e_s (k = %d): %zu of %zu compared, "
-              "same ring in %zu; relative gap mean %.2f%% sd %.2f%% max %.2f%%; absolute gap mean %.3g max %.3g%s\n",
-              gp.k, gs.compared, gs.cases, gs.same_ring, 100 * gs.mean_rel, 100 * gs.sd_rel, 100 * gs.max_rel,
-              gs.mean_abs, gs.max_abs,
-              gs.heuristic_below ? (" (heuristic below the optimum in " + std::to_string(gs.heuristic_below) +
-                                    " cases: the enumeration missed a ring)")
-                                       .c_str()
-                                 : "");
+  std::printf(
+      "\nsection 7.3, heuristic vs exhaustive optimum of e_p + min e_s (k = %d): %zu of %zu compared, "
+      "same ring in %zu; relative gap mean %.2f%% sd %.2f%% max %.2f%%; absolute gap mean %.3g max %.3g%s\n",
+      gp.k, gs.compared, gs.cases, gs.same_ring, 100 * gs.mean_rel, 100 * gs.sd_rel, 100 * gs.max_rel, gs.mean_abs,
+      gs.max_abs,
+      gs.heuristic_below ? (" (heuristic below the optimum in " + std::to_string(gs.heuristic_below) +
+                            " cases: the enumeration missed a ring)")
+                               .c_str()
+                         : "");
   std::printf("\ntable 2, ms per point over %zu interior samples (paper, Pentium M 1.5 GHz):\n", interior_samples);
   const evaluation::MeanSd* stage[] = {&st.total, &st.model, &st.logic, &st.one_ring, &st.validation, &st.normal};
   for (std::size_t i = 0; i < std::size(kPaperStages); ++i)
@@ -477,20 +430,18 @@ int run_bench_synthetic(const SyntheticBenchOptions& o) {
   std::printf("  whole calls: ours %.4f, svd %.4f, quadratic %.4f, cubic %.4f ms\n", 1e3 * ours,
               1e3 * st.method[static_cast<std::size_t>(Method::Svd)].mean, 1e3 * quad,
               1e3 * st.method[static_cast<std::size_t>(Method::Cubic)].mean);
-  std::printf("INFO 7.4: ours takes %.1fx the time of single-pass quadratic fitting (paper: \"roughly a factor of "
-              "10 - 20\" with all models; machine-dependent, not a claim checked here)\n\n",
-              quad > 0 ? ours / quad : 0.0);
+  std::printf(
+      "INFO 7.4: ours takes %.1fx the time of single-pass quadratic fitting (paper: \"roughly a factor of "
+      "10 - 20\" with all models; machine-dependent, not a claim checked here)\n\n",
+      quad > 0 ? ours / quad : 0.0);
 
-  bool all_pass = true;
-  for (const Claim& c : claims) {
-    std::printf("%s claim (%s): %s (%s)\n", c.pass ? "PASS" : "FAIL", c.id.c_str(), c.text.c_str(), c.figures.c_str());
-    all_pass = all_pass && c.pass;
-  }
-  std::printf("\nwrote samples.csv, fig6_interior.csv, fig7_boundary.csv, confusion_interior.csv, "
-              "confusion_boundary.csv, exhaustive.csv, timings.csv, claims.csv%s to %s\n",
-              plotted ? ", fig6.png, fig7.png" : "", o.out.string().c_str());
+  const int fails = report_claims(claims, o.out);
+  std::printf(
+      "\nwrote samples.csv, fig6_interior.csv, fig7_boundary.csv, confusion_interior.csv, "
+      "confusion_boundary.csv, exhaustive.csv, timings.csv, claims.csv%s to %s\n",
+      plotted ? ", fig6.png, fig7.png" : "", o.out.string().c_str());
   std::printf("total time %.1f s\n", seconds_since(start));
-  return o.strict && !all_pass ? kBadInput : kOk;
+  return o.strict && fails > 0 ? kBadInput : kOk;
 }
 
 }  // namespace onering::cli

@@ -4,9 +4,9 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <vector>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #ifndef ONERING_SCRIPTS_DIR  // the source tree's scripts/, set by apps/CMakeLists.txt
 #define ONERING_SCRIPTS_DIR ""
@@ -26,9 +26,12 @@ io::ReadResult read_input(const std::filesystem::path& file, bool drop_invalid, 
 
 std::string rate_text(double pps) {
   char buf[64];
-  if (pps >= 1e6) std::snprintf(buf, sizeof buf, "%.2f M", pps / 1e6);
-  else if (pps >= 1e3) std::snprintf(buf, sizeof buf, "%.1f k", pps / 1e3);
-  else std::snprintf(buf, sizeof buf, "%.0f", pps);
+  if (pps >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.2f M", pps / 1e6);
+  else if (pps >= 1e3)
+    std::snprintf(buf, sizeof buf, "%.1f k", pps / 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%.0f", pps);
   return buf;
 }
 
@@ -50,17 +53,6 @@ std::string cpu_model() {
   while (std::getline(in, line))
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   return "unknown CPU";
-}
-
-CsvFile::CsvFile(const std::filesystem::path& file, const std::string& header, const std::string& comment)
-    : file_(file), out_(file, std::ios::binary) {
-  if (!out_) throw InputError(file.string() + ": cannot write file");
-  out_ << comment << header << '\n';
-}
-
-void CsvFile::close() {
-  out_.close();
-  if (!out_) throw InputError(file_.string() + ": write failed");
 }
 
 }  // namespace onering::cli

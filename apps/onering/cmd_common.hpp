@@ -4,7 +4,6 @@
 #include "onering/core/io/point_io.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 namespace onering::cli {
@@ -25,26 +24,6 @@ std::filesystem::path find_script(const char* name);
 
 /// The CPU's model name from /proc/cpuinfo ("unknown CPU" when it cannot be read).
 std::string cpu_model();
-
-/// A CSV file written by a benchmark; throws InputError naming it when it cannot be written.
-class CsvFile {
- public:
-  /// Opens `file` and writes `comment` (verbatim, e.g. "# machine ...\n") and the header line.
-  CsvFile(const std::filesystem::path& file, const std::string& header, const std::string& comment = {});
-  /// One line: the fields separated by commas, each written with operator<<.
-  template <class... T>
-  void row(const T&... fields) {
-    bool first = true;
-    ((out_ << (first ? "" : ",") << fields, first = false), ...);
-    out_ << '\n';
-  }
-  /// Closes the file; throws InputError if anything failed to be written.
-  void close();
-
- private:
-  std::filesystem::path file_;
-  std::ofstream out_;
-};
 
 }  // namespace onering::cli
 

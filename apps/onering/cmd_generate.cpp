@@ -42,11 +42,11 @@ int run_generate(const GenerateOptions& o) {
   io::WriteOptions wo;
   wo.ascii = o.ascii;
   io::write_point_ply(o.output, table, wo);
-  std::printf("wrote %zu points (%s, %s, %s, curvature %g, noise %g tangential / %g normal) to %s; d is vertex %zu, "
-              "its %zu nearest neighbours form Q\n",
-              n, o.shape.c_str(), o.pattern.c_str(), o.boundary ? "boundary" : "interior", o.curvature,
-              o.tangential_noise, o.normal_noise, o.output.string().c_str(), patch.centre_index,
-              patch.neighbours.size());
+  std::printf(
+      "wrote %zu points (%s, %s, %s, curvature %g, noise %g tangential / %g normal) to %s; d is vertex %zu, "
+      "its %zu nearest neighbours form Q\n",
+      n, o.shape.c_str(), o.pattern.c_str(), o.boundary ? "boundary" : "interior", o.curvature, o.tangential_noise,
+      o.normal_noise, o.output.string().c_str(), patch.centre_index, patch.neighbours.size());
   return kOk;
 }
 

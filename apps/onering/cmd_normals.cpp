@@ -5,8 +5,8 @@
 #include "progress.hpp"
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/evaluation/baselines.hpp"
 #include "onering/core/knn_index.hpp"
+#include "onering/evaluation/baselines.hpp"
 
 #include <omp.h>
 

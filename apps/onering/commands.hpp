@@ -2,9 +2,9 @@
 // The subcommands' options as plain structs (filled by main.cpp, the only file that sees CLI11)
 // and their entry points (one cmd_<name>.cpp each). Each returns the process exit code.
 
+#include "onering/analysis/params.hpp"
 #include "onering/evaluation/baselines.hpp"
 #include "onering/evaluation/synthetic_sweep.hpp"
-#include "onering/analysis/params.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -49,9 +49,9 @@ struct InfoOptions {
 
 struct BenchOptions {
   CommonOptions common;
-  std::string what;                   ///< "knn", "baselines", "analyze", "all"
+  std::string what;  ///< "knn", "baselines", "analyze", "all"
   std::vector<std::size_t> sizes{100000, 1000000};
-  std::string surface = "torus";      ///< "torus" or "cube" (sharp edges and corners)
+  std::string surface = "torus";  ///< "torus" or "cube" (sharp edges and corners)
   AnalysisParams params;
   int repeats = 1;
 };
@@ -71,8 +71,8 @@ struct BenchMeshOptions {
   std::string variants = "all";  ///< "all" or a comma list (evaluation::parse_variants)
   std::uint64_t seed = 0;        ///< seed of the cases
   bool strict = false, no_features = false;
-  bool write_cases = false;      ///< also write each case as MESH_VARIANT.xyz / .normals / .eval_idx
-  AnalysisParams params;         ///< ours (--set applies to it)
+  bool write_cases = false;  ///< also write each case as MESH_VARIANT.xyz / .normals / .eval_idx
+  AnalysisParams params;     ///< ours (--set applies to it)
 };
 int run_bench_mesh(const BenchMeshOptions& o);
 
@@ -80,8 +80,8 @@ int run_bench_mesh(const BenchMeshOptions& o);
 struct BenchNoiseOptions {
   CommonOptions common;
   std::filesystem::path mesh, out = "bench-noise";
-  int steps = 6;             ///< noisy steps after the clean one
-  double step = 0.002;       ///< sigma per step as a fraction of the mean edge length (paper: 0.2 %)
+  int steps = 6;        ///< noisy steps after the clean one
+  double step = 0.002;  ///< sigma per step as a fraction of the mean edge length (paper: 0.2 %)
   std::uint64_t seed = 0;
   bool strict = false, no_plot = false;
   AnalysisParams params;

@@ -57,6 +57,16 @@ void apply_sets(AnalysisParams& p, const std::vector<std::string>& sets) {
   p.validate();
 }
 
+// The options of the speed benchmarks, on `bench` itself and on each of its speed subcommands.
+void add_speed_options(CLI::App* c, BenchOptions& bench, std::vector<std::string>& sets) {
+  c->add_option("--points", bench.sizes, "Point counts (default: 100000 1000000)")->expected(1, -1);
+  c->add_option("--repeats", bench.repeats, "Runs per measurement; the fastest is reported")->check(CLI::Range(1, 20));
+  c->add_option("--surface", bench.surface, "Sampled surface: torus (default) or cube (sharp edges, corners)")
+      ->check(CLI::IsMember({"torus", "cube"}));
+  add_analysis_params(c, bench.params, sets);
+  add_common(c, bench.common);
+}
+
 int run_params(bool markdown) {
   const AnalysisParams defaults;
   if (markdown) {
@@ -74,19 +84,22 @@ int run_params(bool markdown) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"onering: normals, one-rings, shape classes and confidence for point clouds\n"
-               "(Grimm & Smart, \"Shape Classification and Normal Estimation for Non-uniformly Sampled, Noisy "
-               "Point Data\")",
-               "onering"};
+  CLI::App app{
+      "onering: normals, one-rings, shape classes and confidence for point clouds\n"
+      "(Grimm & Smart, \"Shape Classification and Normal Estimation for Non-uniformly Sampled, Noisy "
+      "Point Data\")",
+      "onering"};
   app.set_version_flag("--version", std::string("onering ") + ONERING_VERSION);
   app.require_subcommand(1, 1);
-  app.footer("Exit codes: 0 ok, 1 bad input, 2 usage, 3 internal error.\n"
-             "Run 'onering COMMAND --help' for a command's options.");
+  app.footer(
+      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 internal error.\n"
+      "Run 'onering COMMAND --help' for a command's options.");
 
   AnalyzeOptions analyze;
   std::vector<std::string> analyze_sets;
-  CLI::App* a = app.add_subcommand("analyze", "Full analysis: normal, one-ring, shape class, feature size, scores, "
-                                              "confidence per point, written as PLY");
+  CLI::App* a = app.add_subcommand("analyze",
+                                   "Full analysis: normal, one-ring, shape class, feature size, scores, "
+                                   "confidence per point, written as PLY");
   a->add_option("input", analyze.input, "Point file: .ply .xyz .xyzn .pts .pwn .txt .csv .off .obj")->required();
   a->add_option("-o,--output", analyze.output, "Output PLY (x y z, nx ny nz, colour by class, scalar properties)")
       ->required();
@@ -121,8 +134,9 @@ int main(int argc, char** argv) {
   p->add_flag("--markdown", params_markdown, "As a Markdown table (docs/parameters.md is made with it)");
 
   GenerateOptions gen;
-  CLI::App* g = app.add_subcommand("generate", "Write a synthetic test sample of section 7.1 (shape x sampling "
-                                               "pattern, with noise) as PLY with its true normals and classes");
+  CLI::App* g = app.add_subcommand("generate",
+                                   "Write a synthetic test sample of section 7.1 (shape x sampling "
+                                   "pattern, with noise) as PLY with its true normals and classes");
   g->add_option("shape", gen.shape, "flat, cylinder, sphere, saddle, edge or corner")
       ->required()
       ->check(CLI::IsMember({"flat", "cylinder", "sphere", "saddle", "edge", "corner"}));
@@ -131,7 +145,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"grid", "hex", "contours", "even", "random"}));
   g->add_option("-o,--output", gen.output, "Output PLY (x y z, nx ny nz = truth, shape = true class, is_centre)")
       ->required();
-  g->add_option("--curvature", gen.curvature, "Dimensionless curvature (1: clearly curved; edge, corner: c x 90 degrees)")
+  g->add_option("--curvature", gen.curvature,
+                "Dimensionless curvature (1: clearly curved; edge, corner: c x 90 degrees)")
       ->check(CLI::NonNegativeNumber);
   g->add_option("--tangential-noise", gen.tangential_noise, "0..1: samples slide by up to this x spacing / 2")
       ->check(CLI::NonNegativeNumber);
@@ -149,49 +164,42 @@ int main(int argc, char** argv) {
   std::vector<std::string> bench_sets;
   CLI::App* b = app.add_subcommand("bench", "Benchmarks and the paper's evaluation (section 7)");
   b->require_subcommand(0, 1);
-  auto add_speed = [&](const char* name, const char* what) {
-    CLI::App* c = b->add_subcommand(name, what);
-    c->add_option("--points", bench.sizes, "Point counts (default: 100000 1000000)")->expected(1, -1);
-    c->add_option("--repeats", bench.repeats, "Runs per measurement; the fastest is reported")->check(CLI::Range(1, 20));
-    c->add_option("--surface", bench.surface, "Sampled surface: torus (default) or cube (sharp edges, corners)")
-        ->check(CLI::IsMember({"torus", "cube"}));
-    add_analysis_params(c, bench.params, bench_sets);
-    add_common(c, bench.common);
-    return c;
-  };
-  CLI::App* b_knn = add_speed("knn", "kd-tree build and k-nearest-neighbour queries, points/second");
-  CLI::App* b_base = add_speed("baselines", "SVD, quadratic and cubic fits, points/second");
-  CLI::App* b_analyze = add_speed("analyze", "The full analysis: points/second, time per stage (table 2), memory");
-  b->add_option("--points", bench.sizes, "Point counts (default: 100000 1000000)")->expected(1, -1);
-  b->add_option("--repeats", bench.repeats, "Runs per measurement; the fastest is reported")->check(CLI::Range(1, 20));
-  b->add_option("--surface", bench.surface, "Sampled surface: torus (default) or cube (sharp edges, corners)")
-      ->check(CLI::IsMember({"torus", "cube"}));
-  add_analysis_params(b, bench.params, bench_sets);
-  add_common(b, bench.common);
+  add_speed_options(b, bench, bench_sets);
+  CLI::App* b_knn = b->add_subcommand("knn", "kd-tree build and k-nearest-neighbour queries, points/second");
+  CLI::App* b_base = b->add_subcommand("baselines", "SVD, quadratic and cubic fits, points/second");
+  CLI::App* b_analyze =
+      b->add_subcommand("analyze", "The full analysis: points/second, time per stage (table 2), memory");
+  for (CLI::App* c : {b_knn, b_base, b_analyze}) add_speed_options(c, bench, bench_sets);
   // -- further bench subcommands are registered below this line, one block each --
   BenchMeshOptions mesh_bench;  // bench mesh: section 7.2, table 1 and figure 8 (cmd_bench_mesh.cpp)
   std::vector<std::string> mesh_sets;
-  CLI::App* b_mesh = b->add_subcommand("mesh", "Section 7.2 on a triangle mesh: table 1 and figure 8 for its variants "
-                                               "(vertices, uniform, noise, stripes, gradient, contour), CSV + PASS/FAIL");
+  CLI::App* b_mesh = b->add_subcommand("mesh",
+                                       "Section 7.2 on a triangle mesh: table 1 and figure 8 for its variants "
+                                       "(vertices, uniform, noise, stripes, gradient, contour), CSV + PASS/FAIL");
   b_mesh->add_option("mesh", mesh_bench.mesh, "Triangle mesh: .off .ply .obj")->required();
-  b_mesh->add_option("--n", mesh_bench.n, "Points per sampled variant (default 100000)")->check(CLI::Range(100, 100000000));
+  b_mesh->add_option("--n", mesh_bench.n, "Points per sampled variant (default 100000)")
+      ->check(CLI::Range(100, 100000000));
   b_mesh->add_option("--eval-n", mesh_bench.eval_n, "Scored subset per variant, 0 = all (default 5000)");
-  b_mesh->add_option("--variants", mesh_bench.variants, "all, or a comma list of vertices, uniform, noise_low, "
-                                                        "noise_med, noise_high, stripes, gradient, contour");
+  b_mesh->add_option("--variants", mesh_bench.variants,
+                     "all, or a comma list of vertices, uniform, noise_low, "
+                     "noise_med, noise_high, stripes, gradient, contour");
   b_mesh->add_option("--out", mesh_bench.out, "Output folder (default: bench-mesh)");
   b_mesh->add_option("--case-seed", mesh_bench.seed, "Seed of the sampled variants (default 0)");
   b_mesh->add_flag("--strict", mesh_bench.strict, "Exit 1 when a claim of the paper fails");
   b_mesh->add_flag("--no-features", mesh_bench.no_features, "Skip the extra run of ours with features = all");
-  b_mesh->add_flag("--write-cases", mesh_bench.write_cases, "Also write each case in the referee's layout "
-                                                            "(MESH_VARIANT.xyz, .normals, .eval_idx) into the folder");
+  b_mesh->add_flag("--write-cases", mesh_bench.write_cases,
+                   "Also write each case in the referee's layout "
+                   "(MESH_VARIANT.xyz, .normals, .eval_idx) into the folder");
   add_analysis_params(b_mesh, mesh_bench.params, mesh_sets);
   add_common(b_mesh, mesh_bench.common);
   BenchNoiseOptions noise_bench;  // bench noise: figure 10 (cmd_bench_mesh.cpp)
   std::vector<std::string> noise_sets;
-  CLI::App* b_noise = b->add_subcommand("noise", "Figure 10: Gaussian noise added to a mesh's vertices in steps, "
-                                                 "normal error split into flat / not flat, model error, CSV + PNG");
+  CLI::App* b_noise = b->add_subcommand("noise",
+                                        "Figure 10: Gaussian noise added to a mesh's vertices in steps, "
+                                        "normal error split into flat / not flat, model error, CSV + PNG");
   b_noise->add_option("mesh", noise_bench.mesh, "Triangle mesh: .off .ply .obj")->required();
-  b_noise->add_option("--steps", noise_bench.steps, "Noisy steps after the clean one (default 6)")->check(CLI::Range(1, 100));
+  b_noise->add_option("--steps", noise_bench.steps, "Noisy steps after the clean one (default 6)")
+      ->check(CLI::Range(1, 100));
   b_noise->add_option("--step", noise_bench.step, "Sigma per step, fraction of the mean edge length (default 0.002)")
       ->check(CLI::PositiveNumber);
   b_noise->add_option("--out", noise_bench.out, "Output folder (default: bench-noise)");
@@ -202,22 +210,29 @@ int main(int argc, char** argv) {
   add_common(b_noise, noise_bench.common);
   SyntheticBenchOptions synth;
   std::vector<std::string> synth_sets;
-  CLI::App* b_synth = b->add_subcommand("synthetic", "Sections 7.1, 7.3, 7.4 on the synthetic suite: figures 6 and 7, "
-                                                     "confusion matrices, exhaustive-search gaps, table 2, as CSV + PNG, "
-                                                     "with a PASS/FAIL line per claim of the paper");
+  CLI::App* b_synth = b->add_subcommand("synthetic",
+                                        "Sections 7.1, 7.3, 7.4 on the synthetic suite: figures 6 and 7, "
+                                        "confusion matrices, exhaustive-search gaps, table 2, as CSV + PNG, "
+                                        "with a PASS/FAIL line per claim of the paper");
   b_synth->add_flag("--quick", synth.quick, "Noise levels 0, 0.5, 1 only, exhaustive search with k = 12");
   b_synth->add_option("--out", synth.out, "Output folder (default: bench-synthetic)");
   b_synth->add_flag("--strict", synth.strict, "Exit 1 when a claim of the paper fails");
-  b_synth->add_option("--repeats", synth.repeats, "Samples per shape, pattern, position and noise pair (default: "
-                                                  "5 quick, 3 full)")
+  b_synth
+      ->add_option("--repeats", synth.repeats,
+                   "Samples per shape, pattern, position and noise pair (default: "
+                   "5 quick, 3 full)")
       ->check(CLI::Range(1, 100));
-  b_synth->add_option("--exhaustive-k", synth.exhaustive_k, "Neighbours of the exhaustive search, 2^k subsets "
-                                                            "(default: 12 quick, 14 full)")
+  b_synth
+      ->add_option("--exhaustive-k", synth.exhaustive_k,
+                   "Neighbours of the exhaustive search, 2^k subsets "
+                   "(default: 12 quick, 14 full)")
       ->check(CLI::Range(3, 20));
-  b_synth->add_option("--curvature", synth.curvature, "Curvature of the shapes (default 1; edge, corner: c x 90 degrees)")
+  b_synth
+      ->add_option("--curvature", synth.curvature, "Curvature of the shapes (default 1; edge, corner: c x 90 degrees)")
       ->check(CLI::NonNegativeNumber);
-  b_synth->add_option("--set", synth_sets, "Any analysis parameter of ours, NAME=VALUE (repeatable; the sweep starts "
-                                           "from k = shape_k = 24, features = all)");
+  b_synth->add_option("--set", synth_sets,
+                      "Any analysis parameter of ours, NAME=VALUE (repeatable; the sweep starts "
+                      "from k = shape_k = 24, features = all)");
   add_common(b_synth, synth.common);
 
   try {

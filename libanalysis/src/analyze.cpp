@@ -3,8 +3,8 @@
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
 
-#include "onering/core/parallel_for.hpp"
 #include "method/search_state.hpp"
+#include "onering/core/parallel_for.hpp"
 #include "onering/core/rng.hpp"
 
 #include <algorithm>
@@ -106,7 +106,8 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   out.resize(n);
   out.duplicates_merged = merge.duplicates();
   out.rings.offsets.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) out.rings.offsets[i + 1] = out.rings.offsets[i] + ring_len[merge.representative[i]];
+  for (std::size_t i = 0; i < n; ++i)
+    out.rings.offsets[i + 1] = out.rings.offsets[i] + ring_len[merge.representative[i]];
   out.rings.indices.resize(out.rings.offsets[n]);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t r = merge.representative[i];

@@ -26,8 +26,10 @@ std::size_t wedge_start(const TangentProjection& proj, const RingMembers& ring, 
   std::size_t lo = 0, hi = ring.size();
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    if (proj.angle[static_cast<std::size_t>(ring[mid])] <= t) lo = mid + 1;
-    else hi = mid;
+    if (proj.angle[static_cast<std::size_t>(ring[mid])] <= t)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return lo == 0 ? ring.size() - 1 : lo - 1;
 }

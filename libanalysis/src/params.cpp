@@ -129,8 +129,9 @@ struct EnumNames {
 };
 
 const EnumNames<WedgeDistance> kWedge{{{WedgeDistance::Planar, "planar"}, {WedgeDistance::Spatial, "spatial"}}};
-const EnumNames<NormalWeighting> kWeighting{
-    {{NormalWeighting::Angle, "angle"}, {NormalWeighting::SineEdge, "sine-edge"}, {NormalWeighting::Validated, "validated"}}};
+const EnumNames<NormalWeighting> kWeighting{{{NormalWeighting::Angle, "angle"},
+                                             {NormalWeighting::SineEdge, "sine-edge"},
+                                             {NormalWeighting::Validated, "validated"}}};
 const EnumNames<RemovalCriterion> kRemoval{
     {{RemovalCriterion::RingScore, "ring-score"}, {RemovalCriterion::Combined, "combined"}}};
 const EnumNames<ConvexityTerm> kConvexity{{{ConvexityTerm::Printed, "printed"}, {ConvexityTerm::Linear, "linear"}}};
@@ -279,9 +280,12 @@ Features parse_features(std::string_view text) {
   while (start <= text.size()) {
     const std::size_t comma = std::min(text.find(',', start), text.size());
     const std::string_view item = text.substr(start, comma - start);
-    if (item == "edges") f = f | Features::Edges;
-    else if (item == "corners") f = f | Features::Corners;
-    else if (item == "boundaries") f = f | Features::Boundaries;
+    if (item == "edges")
+      f = f | Features::Edges;
+    else if (item == "corners")
+      f = f | Features::Corners;
+    else if (item == "boundaries")
+      f = f | Features::Boundaries;
     else
       throw ParameterError("features: '" + std::string(item) + "' is not one of none, edges, corners, boundaries, all");
     start = comma + 1;

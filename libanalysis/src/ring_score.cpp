@@ -57,7 +57,7 @@ RingScoreTerms score(const TangentProjection& p, const RingView& r, const Analys
     const double cross = e1x * e2y - e1y * e2x;
     if (cross < 0) {
       const double turn = detail::fast_atan2(cross, e1x * e2x + e1y * e2y);  // in (-pi, 0)
-      const double beta = kPi - turn;                                 // > pi
+      const double beta = kPi - turn;                                        // > pi
       ex += params.convexity == ConvexityTerm::Printed ? beta * beta / kPi : (beta - kPi) / kPi;
     }
     cx += p.x[cur];

@@ -79,8 +79,8 @@ void RingScorer::refresh_delta(std::size_t i) {
   const std::size_t p = wrap_prev(i, n), q = wrap_next(i, n);
   const std::size_t pp = wrap_prev(p, n), qq = wrap_next(q, n);
   const double merged = wedge_[p] + wedge_[i];
-  d_er_[i] = radius_term(pp, p, q, wedge_[pp], merged) + radius_term(p, q, qq, merged, wedge_[q]) - er_[p] - er_[i] -
-             er_[q];
+  d_er_[i] =
+      radius_term(pp, p, q, wedge_[pp], merged) + radius_term(p, q, qq, merged, wedge_[q]) - er_[p] - er_[i] - er_[q];
   d_ex_[i] = convexity_term(pp, p, q) + convexity_term(p, q, qq) - ex_[p] - ex_[i] - ex_[q];
 }
 

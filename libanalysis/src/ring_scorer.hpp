@@ -1,9 +1,9 @@
 #pragma once
 // Private: the incremental one-ring score behind the optimisation of section 4.2.
 
+#include "onering/analysis/neighbourhood.hpp"
 #include "onering/analysis/one_ring.hpp"
 #include "onering/analysis/params.hpp"
-#include "onering/analysis/neighbourhood.hpp"
 
 #include <cstddef>
 #include <vector>

@@ -2,9 +2,9 @@
 // on the synthetic patches of section 7.1 and on whole point sets with known normals.
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/evaluation/baselines.hpp"
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
+#include "onering/evaluation/baselines.hpp"
 #include "onering/evaluation/synthetic.hpp"
 
 #include "test_support.hpp"

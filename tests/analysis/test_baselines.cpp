@@ -1,5 +1,5 @@
-#include "onering/evaluation/baselines.hpp"
 #include "onering/core/error.hpp"
+#include "onering/evaluation/baselines.hpp"
 
 #include "test_support.hpp"
 
@@ -219,8 +219,8 @@ TEST(Baselines, RejectsBadParameters) {
   EXPECT_THROW((void)baseline_normals(p, knn, params_for(BaselineMethod::Svd, 0, 13)), ParameterError);
   // re-weighting parameters
   EXPECT_THROW((void)baseline_normals(p, knn, params_for(BaselineMethod::Svd, -1, 10)), ParameterError);
-  for (const double sigma : {0.0, -0.1, std::numeric_limits<double>::quiet_NaN(),
-                             std::numeric_limits<double>::infinity()}) {
+  for (const double sigma :
+       {0.0, -0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     BaselineParams bad = params_for(BaselineMethod::Svd, 1, 10);
     bad.reweight_sigma = sigma;
     EXPECT_THROW((void)baseline_normals(p, knn, bad), ParameterError) << "sigma " << sigma;

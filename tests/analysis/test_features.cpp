@@ -1,9 +1,9 @@
 // Section 6: sharp edges, corners, boundaries, and the adaptive neighbourhoods of section 6.1.
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/evaluation/baselines.hpp"
 #include "onering/analysis/feature_models.hpp"
 #include "onering/core/knn_index.hpp"
+#include "onering/evaluation/baselines.hpp"
 
 #include "test_support.hpp"
 
@@ -36,8 +36,8 @@ std::vector<Eigen::Vector3d> svd_normals(const PointSet& ps) {
 // also puts points on the edge line itself, at A's spacing.
 struct EdgeSet {
   PointSet points;
-  std::vector<Eigen::Vector3d> truth;   // face normal, or the bisector on the edge line
-  std::vector<double> spacings_away;    // distance from the edge line in spacings of the sparser face
+  std::vector<Eigen::Vector3d> truth;  // face normal, or the bisector on the edge line
+  std::vector<double> spacings_away;   // distance from the edge line in spacings of the sparser face
 };
 
 EdgeSet edge_set(bool random, double density) {
@@ -101,10 +101,11 @@ TEST(Features, EdgePointsGetTheBisectorAndFacePointsTheirFacesNormal) {
         }
       }
       const char* name = random ? "random" : "grid";
-      std::printf("edge %s x%.0f: on the edge %d/%d within 5 deg (%d labelled edge), >= 1 spacing away %d/%d; "
-                  "mean error ours %.2f / %.2f, SVD %.2f / %.2f\n",
-                  name, density, on_ok, on, on_edge_label, off_ok, off, ours_on / on, ours_off / off, svd_on / on,
-                  svd_off / off);
+      std::printf(
+          "edge %s x%.0f: on the edge %d/%d within 5 deg (%d labelled edge), >= 1 spacing away %d/%d; "
+          "mean error ours %.2f / %.2f, SVD %.2f / %.2f\n",
+          name, density, on_ok, on, on_edge_label, off_ok, off, ours_on / on, ours_off / off, svd_on / on,
+          svd_off / off);
       // measured: grid 19/19 and 18/19 labelled edge, all on-edge normals within 5 degrees, face
       // points 100% and 99.5%; random 28/29 and 29/29 labelled edge, 97-100% on the edge and
       // 99.8-99.9% of the face points within 5 degrees
@@ -135,8 +136,10 @@ PointSet corner_set(bool random, std::uint64_t seed, std::vector<Eigen::Vector3d
       ps.positions.push_back(p);
       const bool corner = s == 0 && t == 0, edge = s == 0 || t == 0;
       Eigen::Vector3d m = n;
-      if (corner) m = Eigen::Vector3d(1, 1, 1);
-      else if (edge) m = n + Eigen::Vector3d::Unit((s == 0 ? axis + 1 : axis + 2) % 3);
+      if (corner)
+        m = Eigen::Vector3d(1, 1, 1);
+      else if (edge)
+        m = n + Eigen::Vector3d::Unit((s == 0 ? axis + 1 : axis + 2) % 3);
       truth.push_back(m.normalized());
     };
     if (random) {
@@ -273,7 +276,8 @@ TEST(Features, ShrinkingKRecoversTheSheetNextToASecondOneAt30Degrees) {
   const KnnTable knn = compute_knn(index, 25);
   const std::vector<Eigen::Vector3d> svd = baseline_normals(ps.positions, knn, BaselineParams{});
   double radius = 0;  // mean 25-neighbourhood radius
-  for (std::size_t i = 0; i < ps.size(); ++i) radius += std::sqrt(knn.dist2[i * 25 + 24]) / static_cast<double>(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    radius += std::sqrt(knn.dist2[i * 25 + 24]) / static_cast<double>(ps.size());
   int n = 0, ours = 0, base = 0;
   for (std::size_t i = 0; i < 6000; ++i) {
     const Eigen::Vector3d& q = ps.positions[i];
@@ -338,9 +342,10 @@ TEST(Features, CubeEdgesAndCornersAreLabelledWhereTheyAre) {
       }
     }
     const double precision = static_cast<double>(tp) / (tp + fp), recall = static_cast<double>(tp) / (tp + fn);
-    std::printf("cube (%s): edge+corner precision %.3f recall %.3f (tp %d fp %d fn %d), corners %d/%d, "
-                "faces flat %d/%d\n",
-                random ? "random" : "grid", precision, recall, tp, fp, fn, corners_ok, corners, faces_flat, faces);
+    std::printf(
+        "cube (%s): edge+corner precision %.3f recall %.3f (tp %d fp %d fn %d), corners %d/%d, "
+        "faces flat %d/%d\n",
+        random ? "random" : "grid", precision, recall, tp, fp, fn, corners_ok, corners, faces_flat, faces);
     EXPECT_GE(precision, random ? 0.85 : 0.95);
     EXPECT_GE(recall, random ? 0.5 : 0.9);
     EXPECT_EQ(corners_ok, corners);
@@ -353,7 +358,8 @@ TEST(FeatureModels, FitTwoPlanesOfAnEdgeAndScoreItByEquations9To11) {
   std::vector<Eigen::Vector3d> q;
   for (int i = -2; i <= 2; ++i)
     for (int j = -2; j <= 2; ++j)
-      if (i != 0 || j != 0) q.push_back(i <= 0 ? Eigen::Vector3d(0.1 * i, 0.1 * j, 0) : Eigen::Vector3d(0, 0.1 * j, -0.1 * i));
+      if (i != 0 || j != 0)
+        q.push_back(i <= 0 ? Eigen::Vector3d(0.1 * i, 0.1 * j, 0) : Eigen::Vector3d(0, 0.1 * j, -0.1 * i));
   Neighbourhood nb;
   const AnalysisParams p;
   nb.assign(Eigen::Vector3d::Zero(), q, p);

@@ -1,5 +1,5 @@
-#include "onering/core/knn_index.hpp"
 #include "onering/core/error.hpp"
+#include "onering/core/knn_index.hpp"
 
 #include "test_support.hpp"
 

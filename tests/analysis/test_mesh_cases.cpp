@@ -13,7 +13,7 @@ namespace {
 
 // Unit cube [0, 1]^3 as six outward quads, plus a vertex (8, the centre) that no face uses.
 ReferenceSurface cube_mesh() {
-  const std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1},
+  const std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},      {0, 0, 1},
                                           {1, 0, 1}, {1, 1, 1}, {0, 1, 1}, {0.5, 0.5, 0.5}};
   const std::vector<std::vector<std::uint32_t>> quads = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
                                                          {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
@@ -46,7 +46,8 @@ ReferenceSurface square_mesh() {
     for (int j = 0; j <= 10; ++j) v.emplace_back(0.1 * j, 0.1 * i, 0);
   std::vector<std::vector<std::uint32_t>> f;
   for (std::uint32_t i = 0; i < 10; ++i)
-    for (std::uint32_t j = 0; j < 10; ++j) f.push_back({i * 11 + j, i * 11 + j + 1, (i + 1) * 11 + j + 1, (i + 1) * 11 + j});
+    for (std::uint32_t j = 0; j < 10; ++j)
+      f.push_back({i * 11 + j, i * 11 + j + 1, (i + 1) * 11 + j + 1, (i + 1) * 11 + j});
   return make_reference_surface(triangulate_polygons(v, f));
 }
 
@@ -70,7 +71,8 @@ void expect_valid_subset(const MeshCase& c, std::size_t eval_n) {
 TEST(MeshCases, VariantNamesRoundTrip) {
   for (const MeshVariant v : kMeshVariants) EXPECT_EQ(parse_variant(variant_name(v)), v);
   EXPECT_EQ(parse_variants("all").size(), 8u);
-  EXPECT_EQ(parse_variants("contour,uniform,contour"), (std::vector<MeshVariant>{MeshVariant::Contour, MeshVariant::Uniform}));
+  EXPECT_EQ(parse_variants("contour,uniform,contour"),
+            (std::vector<MeshVariant>{MeshVariant::Contour, MeshVariant::Uniform}));
   EXPECT_THROW((void)parse_variants("uniform,bogus"), ParameterError);
   EXPECT_THROW((void)parse_variants(""), ParameterError);
 }

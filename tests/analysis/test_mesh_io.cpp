@@ -106,8 +106,10 @@ TEST(MeshIo, AreaWeightedNormalsOfATetrahedronOpposeTheOppositeFace) {
   const std::vector<std::vector<std::uint32_t>> faces = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
   const std::uint32_t opposite_of_face[4] = {3, 2, 0, 1};
   std::string off = "OFF\n4 4 0\n";
-  for (const auto& q : p) off += std::to_string(q.x()) + " " + std::to_string(q.y()) + " " + std::to_string(q.z()) + "\n";
-  for (const auto& f : faces) off += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  for (const auto& q : p)
+    off += std::to_string(q.x()) + " " + std::to_string(q.y()) + " " + std::to_string(q.z()) + "\n";
+  for (const auto& f : faces)
+    off += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
   test::TempDir dir;
   test::write_file(dir / "tet.off", off);
   const ReferenceSurface m = read_reference_surface(dir / "tet.off");
@@ -122,7 +124,8 @@ TEST(MeshIo, AreaWeightedNormalsOfATetrahedronOpposeTheOppositeFace) {
   }
   double edges = 0;
   for (const auto& f : faces)
-    for (int e = 0; e < 3; ++e) edges += (p[f[static_cast<std::size_t>(e)]] - p[f[static_cast<std::size_t>((e + 1) % 3)]]).norm();
+    for (int e = 0; e < 3; ++e)
+      edges += (p[f[static_cast<std::size_t>(e)]] - p[f[static_cast<std::size_t>((e + 1) % 3)]]).norm();
   EXPECT_NEAR(m.mean_edge_length(), edges / 12.0, 1e-6);
 }
 
@@ -162,7 +165,8 @@ TEST(MeshIo, KeepsTheFilesVerticesForNonManifoldInput) {
   EXPECT_EQ(m.faces[1], (std::array<std::uint32_t, 3>{0, 1, 3}));
   EXPECT_EQ(m.faces[2], (std::array<std::uint32_t, 3>{0, 1, 4}));
   // vertex 0 gets all three faces: +z, -y and -z (the last two of equal area cancel in z)
-  const Eigen::Vector3d expected = (Eigen::Vector3d(0, 0, 1) + Eigen::Vector3d(0, -1, 0) + Eigen::Vector3d(0, 0, -1)) * 0.5;
+  const Eigen::Vector3d expected =
+      (Eigen::Vector3d(0, 0, 1) + Eigen::Vector3d(0, -1, 0) + Eigen::Vector3d(0, 0, -1)) * 0.5;
   EXPECT_LT((m.vertex_normals[0] - expected.normalized()).norm(), 1e-12);
 }
 

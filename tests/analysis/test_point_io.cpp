@@ -1,11 +1,12 @@
 #include "onering/analysis/io/analysis_io.hpp"
-#include "onering/core/io/point_io.hpp"
 #include "onering/core/error.hpp"
+#include "onering/core/io/point_io.hpp"
 
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <bit>
 #include <cmath>
 #include <csignal>
@@ -15,7 +16,6 @@
 #include <numbers>
 #include <random>
 #include <sstream>
-#include <sys/resource.h>
 
 // Expected files below are built byte by byte in this file, independently of the library.
 static_assert(std::endian::native == std::endian::little, "the hand-built binary files assume a little-endian host");
@@ -223,27 +223,34 @@ TEST(PlyReader, ReadsLittleEndianCoordinatesOfEveryNumericType) {
     bool is_signed;
     bool is_float;
   };
-  const Case cases[] = {{"char", 1, true, false},    {"int8", 1, true, false},      {"uchar", 1, false, false},
-                        {"uint8", 1, false, false},  {"short", 2, true, false},     {"int16", 2, true, false},
-                        {"ushort", 2, false, false}, {"uint16", 2, false, false},   {"int", 4, true, false},
-                        {"int32", 4, true, false},   {"uint", 4, false, false},     {"uint32", 4, false, false},
-                        {"float", 4, true, true},    {"float32", 4, true, true},    {"double", 8, true, true},
-                        {"float64", 8, true, true}};
+  const Case cases[] = {
+      {"char", 1, true, false},  {"int8", 1, true, false},   {"uchar", 1, false, false},  {"uint8", 1, false, false},
+      {"short", 2, true, false}, {"int16", 2, true, false},  {"ushort", 2, false, false}, {"uint16", 2, false, false},
+      {"int", 4, true, false},   {"int32", 4, true, false},  {"uint", 4, false, false},   {"uint32", 4, false, false},
+      {"float", 4, true, true},  {"float32", 4, true, true}, {"double", 8, true, true},   {"float64", 8, true, true}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    const std::vector<Eigen::Vector3d> expected = {{1, 2, 100}, {c.is_signed ? -3.0 : 3.0, 0, 127},
-                                                   {c.is_float ? 0.5 : 5.0, 9, 10}};
+    const std::vector<Eigen::Vector3d> expected = {
+        {1, 2, 100}, {c.is_signed ? -3.0 : 3.0, 0, 127}, {c.is_float ? 0.5 : 5.0, 9, 10}};
     std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n";
     for (const char* axis : {"x", "y", "z"}) s += std::string("property ") + c.name + " " + axis + "\n";
     s += "end_header\n";
     for (const auto& q : expected)
       for (int k = 0; k < 3; ++k) {
         const double v = q[k];
-        if (c.is_float && c.size == 4) put_le<float>(s, static_cast<float>(v));
-        else if (c.is_float) put_le<double>(s, v);
-        else if (c.size == 1) c.is_signed ? put_le<std::int8_t>(s, static_cast<std::int8_t>(v)) : put_le<std::uint8_t>(s, static_cast<std::uint8_t>(v));
-        else if (c.size == 2) c.is_signed ? put_le<std::int16_t>(s, static_cast<std::int16_t>(v)) : put_le<std::uint16_t>(s, static_cast<std::uint16_t>(v));
-        else c.is_signed ? put_le<std::int32_t>(s, static_cast<std::int32_t>(v)) : put_le<std::uint32_t>(s, static_cast<std::uint32_t>(v));
+        if (c.is_float && c.size == 4)
+          put_le<float>(s, static_cast<float>(v));
+        else if (c.is_float)
+          put_le<double>(s, v);
+        else if (c.size == 1)
+          c.is_signed ? put_le<std::int8_t>(s, static_cast<std::int8_t>(v))
+                      : put_le<std::uint8_t>(s, static_cast<std::uint8_t>(v));
+        else if (c.size == 2)
+          c.is_signed ? put_le<std::int16_t>(s, static_cast<std::int16_t>(v))
+                      : put_le<std::uint16_t>(s, static_cast<std::uint16_t>(v));
+        else
+          c.is_signed ? put_le<std::int32_t>(s, static_cast<std::int32_t>(v))
+                      : put_le<std::uint32_t>(s, static_cast<std::uint32_t>(v));
       }
     TempDir dir;
     write_file(dir / "t.ply", s);
@@ -285,8 +292,9 @@ TEST(PlyReader, RejectsTruncatedBinaryDataNamingTheVertexAndByteCounts) {
 
 TEST(PlyReader, RejectsATruncatedBinaryFaceList) {
   TempDir dir;
-  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                  "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
   for (int i = 0; i < 3; ++i) put_le<float>(s, 0.0F);
   put_le<std::uint8_t>(s, 3);
   for (int i = 0; i < 3; ++i) put_le<std::int32_t>(s, 0);
@@ -312,7 +320,8 @@ TEST(PlyReader, RejectsAsciiFilesWithFewerOrMoreVertexLinesThanDeclared) {
   const std::string head = "ply\nformat ascii 1.0\nelement vertex ";
   const std::string props = "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   write_file(dir / "few.ply", head + "4" + props + "1 2 3\n4 5 6\n7 8 9\n");
-  EXPECT_EQ(read_error(dir / "few.ply"), (dir / "few.ply").string() + ": header: element vertex count 4 but 3 data lines");
+  EXPECT_EQ(read_error(dir / "few.ply"),
+            (dir / "few.ply").string() + ": header: element vertex count 4 but 3 data lines");
   write_file(dir / "more.ply", head + "2" + props + "1 2 3\n4 5 6\n7 8 9\n\n");
   EXPECT_EQ(read_error(dir / "more.ply"),
             (dir / "more.ply").string() + ": header: element vertex count 2 but 3 data lines");
@@ -323,7 +332,8 @@ TEST(PlyReader, RejectsAsciiRowsWithWrongValueCountsOrNonNumericValues) {
   const std::string head =
       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   write_file(dir / "cols.ply", head + "1 2 3\n4 5 6 7\n");
-  EXPECT_EQ(read_error(dir / "cols.ply"), (dir / "cols.ply").string() + ": vertex 1 (line 9): expected 3 values, found 4");
+  EXPECT_EQ(read_error(dir / "cols.ply"),
+            (dir / "cols.ply").string() + ": vertex 1 (line 9): expected 3 values, found 4");
   write_file(dir / "short.ply", head + "1 2\n4 5 6\n");
   EXPECT_EQ(read_error(dir / "short.ply"),
             (dir / "short.ply").string() + ": vertex 0 (line 8): expected 3 values, found 2");
@@ -339,7 +349,8 @@ TEST(PlyReader, RejectsMalformedHeadersNamingTheProblem) {
       {"ply\nformat ascii 1.0\n" + v3 + "0 0 0\n", "header: line 7: unknown keyword '0'"},
       {"ply\nformat ascii 1.0\n" + v3, "header: no 'end_header' line"},
       {"ply\nformat ascii 2.0\n" + v3 + "end_header\n0 0 0\n", "header: line 2: expected 'format ascii 1.0'"},
-      {"ply\nformat text 1.0\n" + v3 + "end_header\n0 0 0\n", "header: line 2: unknown format 'text' (expected ascii, binary_little_endian or binary_big_endian)"},
+      {"ply\nformat text 1.0\n" + v3 + "end_header\n0 0 0\n",
+       "header: line 2: unknown format 'text' (expected ascii, binary_little_endian or binary_big_endian)"},
       {"ply\n" + v3 + "end_header\n0 0 0\n", "header: no 'format' line"},
       {"ply\nformat ascii 1.0\nproperty float x\nend_header\n", "header: line 3: property before any element"},
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty real x\nend_header\n0\n",
@@ -381,13 +392,15 @@ TEST(PlyReader, NanOrInfiniteValuesAreRejectedOrDroppedWithTheirNormals) {
   EXPECT_EQ(r.points.normals[1], Eigen::Vector3d(0, 1, 0));
 
   // Binary: an infinite normal with a valid position.
-  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                  "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n";
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n";
   for (float v : {1.F, 2.F, 3.F, 0.F, 0.F, 1.F, 4.F, 5.F, 6.F, 0.F, std::numeric_limits<float>::infinity(), 0.F})
     put_le<float>(s, v);
   write_file(dir / "n.ply", s);
-  EXPECT_EQ(read_error(dir / "n.ply"),
-            (dir / "n.ply").string() + ": vertex 1: normal is NaN or infinite (use --drop-invalid to drop such points)");
+  EXPECT_EQ(
+      read_error(dir / "n.ply"),
+      (dir / "n.ply").string() + ": vertex 1: normal is NaN or infinite (use --drop-invalid to drop such points)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -426,7 +439,8 @@ TEST(PlyWriter, Float32PrecisionWritesFloatCoordinates) {
     table.positions = &p.positions;
     table.precision = Precision::Float32;
     io::write_point_ply(dir / "f.ply", table, {.ascii = ascii});
-    EXPECT_TRUE(contains(split_ply(read_file(dir / "f.ply")).first, "property float x\nproperty float y\nproperty float z\n"));
+    EXPECT_TRUE(
+        contains(split_ply(read_file(dir / "f.ply")).first, "property float x\nproperty float y\nproperty float z\n"));
     const ReadResult r = read_points(dir / "f.ply");
     EXPECT_EQ(r.points.precision, Precision::Float32);
     ASSERT_EQ(r.points.size(), p.size());
@@ -671,7 +685,8 @@ TEST(TextReader, AcceptsAPointCountFirstLineAndChecksIt) {
   EXPECT_EQ(read_error(dir / "bad.pts"),
             (dir / "bad.pts").string() + ": line 1: the point count line says 4 points but the file has 3");
   write_file(dir / "one.xyz", "1 2 3\n5\n");  // a single number later on is a short data line
-  EXPECT_EQ(read_error(dir / "one.xyz"), (dir / "one.xyz").string() + ": line 2: expected 3 columns like line 1, found 1");
+  EXPECT_EQ(read_error(dir / "one.xyz"),
+            (dir / "one.xyz").string() + ": line 2: expected 3 columns like line 1, found 1");
 }
 
 TEST(TextReader, CsvColumnNameLineMustNameXyzOrXyzNormals) {
@@ -735,12 +750,12 @@ TEST(TextReader, EmptyAndCommentOnlyFilesHaveNoPoints) {
 TEST(TextReader, NanAndInfiniteValuesAreRejectedOrDropped) {
   TempDir dir;
   write_file(dir / "c.xyz", "1 1 1\n2 2 2\n3 3 3\n4 4 4\nnan 5 5\n6 -inf 6\n7 7 infinity\n8 8 8\n");
-  EXPECT_EQ(read_error(dir / "c.xyz"),
-            (dir / "c.xyz").string() + ": line 5: coordinate is NaN or infinite (use --drop-invalid to drop such points)");
+  EXPECT_EQ(
+      read_error(dir / "c.xyz"),
+      (dir / "c.xyz").string() + ": line 5: coordinate is NaN or infinite (use --drop-invalid to drop such points)");
   const ReadResult r = read_points(dir / "c.xyz", {.drop_invalid = true});
   EXPECT_EQ(r.dropped_invalid, 3u);
-  EXPECT_EQ(r.points.positions,
-            (std::vector<Eigen::Vector3d>{{1, 1, 1}, {2, 2, 2}, {3, 3, 3}, {4, 4, 4}, {8, 8, 8}}));
+  EXPECT_EQ(r.points.positions, (std::vector<Eigen::Vector3d>{{1, 1, 1}, {2, 2, 2}, {3, 3, 3}, {4, 4, 4}, {8, 8, 8}}));
 
   write_file(dir / "n.xyzn", "1 1 1 0 0 1\n2 2 2 nan 0 1\n3 3 3 1 0 0\n");
   EXPECT_EQ(read_error(dir / "n.xyzn"),
@@ -768,7 +783,8 @@ TEST(MeshVertexIo, ReadsOffVerticesIgnoringFacesAndComments) {
   EXPECT_EQ(r.points.positions, (std::vector<Eigen::Vector3d>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1.5}}));
   EXPECT_FALSE(r.points.has_normals());
 
-  write_file(dir / "inline.off", "OFF 2 0 0\n1 2 3\n4 5 6 255 0 0 255\n");  // counts on the OFF line, a COFF-style colour
+  write_file(dir / "inline.off",
+             "OFF 2 0 0\n1 2 3\n4 5 6 255 0 0 255\n");  // counts on the OFF line, a COFF-style colour
   EXPECT_EQ(read_points(dir / "inline.off").points.positions, (std::vector<Eigen::Vector3d>{{1, 2, 3}, {4, 5, 6}}));
 
   write_file(dir / "n.off", "NOFF\n2 0 0\n1 2 3 0 0 1\n4 5 6 1 0 0\n");
@@ -788,14 +804,16 @@ TEST(MeshVertexIo, RejectsTruncatedOrMalformedOffFiles) {
   EXPECT_EQ(read_error(dir / "c.off"),
             (dir / "c.off").string() + ": line 2: expected the counts 'VERTICES FACES EDGES', found 'four 0 0'");
   write_file(dir / "v.off", "OFF\n2 0 0\n0 0 0\n1 2\n");
-  EXPECT_EQ(read_error(dir / "v.off"), (dir / "v.off").string() + ": line 4: vertex 1: expected 3 coordinates, found 2");
+  EXPECT_EQ(read_error(dir / "v.off"),
+            (dir / "v.off").string() + ": line 4: vertex 1: expected 3 coordinates, found 2");
   write_file(dir / "x.off", "OFF\n1 0 0\n0 zero 0\n");
   EXPECT_EQ(read_error(dir / "x.off"), (dir / "x.off").string() + ": line 3: non-numeric token 'zero'");
   write_file(dir / "4.off", "4OFF\n1 0 0\n0 0 0 1\n");
   EXPECT_TRUE(contains(read_error(dir / "4.off"), ": line 1: unsupported OFF variant '4OFF'"));
   write_file(dir / "nan.off", "OFF\n2 0 0\n0 0 0\nnan 0 0\n");
-  EXPECT_EQ(read_error(dir / "nan.off"), (dir / "nan.off").string() +
-                                              ": line 4: coordinate is NaN or infinite (use --drop-invalid to drop such points)");
+  EXPECT_EQ(
+      read_error(dir / "nan.off"),
+      (dir / "nan.off").string() + ": line 4: coordinate is NaN or infinite (use --drop-invalid to drop such points)");
   EXPECT_EQ(read_points(dir / "nan.off", {.drop_invalid = true}).dropped_invalid, 1u);
 }
 
@@ -838,7 +856,8 @@ TEST(RingsFile, RoundTripsRingsPositionsAndNormalsInBinaryAndAscii) {
       a.rings.offsets.push_back(static_cast<std::uint32_t>(a.rings.indices.size()));
     }
     for (const bool ascii : {false, true}) {
-      SCOPED_TRACE(testing::Message() << (ascii ? "ascii " : "binary ") << (precision == Precision::Float32 ? "float" : "double"));
+      SCOPED_TRACE(testing::Message() << (ascii ? "ascii " : "binary ")
+                                      << (precision == Precision::Float32 ? "float" : "double"));
       TempDir dir;
       io::write_rings_ply(dir / "rings.ply", p, a, {.ascii = ascii});
       const io::RingsFile r = io::read_rings_ply(dir / "rings.ply");
@@ -901,8 +920,8 @@ TEST(RingsFile, RejectsOutOfRangeIndicesAndMismatchedCounts) {
                                     verts + "2 1 2\n1 3\n0\n");
   EXPECT_EQ(input_error([&] { (void)io::read_rings_ply(dir / "range.ply"); }),
             (dir / "range.ply").string() + ": onering 1 (line 14): vertex index 3 out of range (3 vertices)");
-  write_file(dir / "neg.ply", head + "element onering 3\nproperty list uchar int vertex_indices\nend_header\n" + verts +
-                                  "0\n0\n1 -1\n");
+  write_file(dir / "neg.ply",
+             head + "element onering 3\nproperty list uchar int vertex_indices\nend_header\n" + verts + "0\n0\n1 -1\n");
   EXPECT_TRUE(contains(input_error([&] { (void)io::read_rings_ply(dir / "neg.ply"); }),
                        ": onering 2 (line 15): vertex index -1 out of range"));
   write_file(dir / "count.ply",
@@ -933,14 +952,16 @@ TEST(PointIo, RejectsUnknownAndMissingExtensions) {
   TempDir dir;
   write_file(dir / "x.foo", "1 2 3\n");
   EXPECT_EQ(read_error(dir / "x.foo"),
-            (dir / "x.foo").string() + ": unknown extension '.foo' (supported: .ply .xyz .xyzn .pts .pwn .txt .csv .off .obj)");
+            (dir / "x.foo").string() +
+                ": unknown extension '.foo' (supported: .ply .xyz .xyzn .pts .pwn .txt .csv .off .obj)");
   write_file(dir / "noext", "1 2 3\n");
   EXPECT_TRUE(contains(read_error(dir / "noext"), (dir / "noext").string() + ": no file extension (supported: .ply"));
 }
 
 TEST(PointIo, ReportsMissingFilesAndDirectories) {
   TempDir dir;
-  EXPECT_EQ(read_error(dir / "missing.ply"), (dir / "missing.ply").string() + ": cannot open file: No such file or directory");
+  EXPECT_EQ(read_error(dir / "missing.ply"),
+            (dir / "missing.ply").string() + ": cannot open file: No such file or directory");
   fs::create_directory(dir / "folder.xyz");
   EXPECT_EQ(read_error(dir / "folder.xyz"), (dir / "folder.xyz").string() + ": cannot open file: Is a directory");
   write_file(dir / "empty.ply", "");
@@ -951,8 +972,9 @@ TEST(PointIo, ExtensionsAreCaseInsensitive) {
   TempDir dir;
   write_file(dir / "a.XYZ", "1 2 3\n");
   EXPECT_EQ(read_points(dir / "a.XYZ").points.size(), 1u);
-  write_file(dir / "b.Ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                            "property float z\nend_header\n1 2 3\n");
+  write_file(dir / "b.Ply",
+             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+             "property float z\nend_header\n1 2 3\n");
   EXPECT_EQ(read_points(dir / "b.Ply").format, "ply-ascii");
   write_file(dir / "c.OBJ", "v 1 2 3\n");
   EXPECT_EQ(read_points(dir / "c.OBJ").format, "obj");
@@ -985,18 +1007,19 @@ TEST(PointIo, KeepsPointOrderThroughEveryFormat) {
 TEST(Open3dPlyInterop, ReadsOurBinaryAndAsciiPlyWithNormalsAndColours) {
   TempDir dir;
   // For each input file IN, writes IN.txt: "count has_normals has_colours", then x y z nx ny nz r g b per point.
-  write_file(dir / "read.py",
-             "import sys\nimport numpy as np\nimport open3d as o3d\n"
-             "for name in sys.argv[1:]:\n"
-             "    pc = o3d.io.read_point_cloud(name)\n"
-             "    p, n, c = np.asarray(pc.points), np.asarray(pc.normals), np.asarray(pc.colors)\n"
-             "    with open(name + '.txt', 'w') as f:\n"
-             "        f.write(f'{len(p)} {int(pc.has_normals())} {int(pc.has_colors())}\\n')\n"
-             "        for i in range(len(p)):\n"
-             "            row = list(p[i]) + (list(n[i]) if len(n) else [0] * 3) + (list(c[i]) if len(c) else [0] * 3)\n"
-             "            f.write(' '.join(repr(float(v)) for v in row) + '\\n')\n"
-             "    o3d.io.write_point_cloud(name + '.o3d-bin.ply', pc, write_ascii=False)\n"
-             "    o3d.io.write_point_cloud(name + '.o3d-ascii.ply', pc, write_ascii=True)\n");
+  write_file(
+      dir / "read.py",
+      "import sys\nimport numpy as np\nimport open3d as o3d\n"
+      "for name in sys.argv[1:]:\n"
+      "    pc = o3d.io.read_point_cloud(name)\n"
+      "    p, n, c = np.asarray(pc.points), np.asarray(pc.normals), np.asarray(pc.colors)\n"
+      "    with open(name + '.txt', 'w') as f:\n"
+      "        f.write(f'{len(p)} {int(pc.has_normals())} {int(pc.has_colors())}\\n')\n"
+      "        for i in range(len(p)):\n"
+      "            row = list(p[i]) + (list(n[i]) if len(n) else [0] * 3) + (list(c[i]) if len(c) else [0] * 3)\n"
+      "            f.write(' '.join(repr(float(v)) for v in row) + '\\n')\n"
+      "    o3d.io.write_point_cloud(name + '.o3d-bin.ply', pc, write_ascii=False)\n"
+      "    o3d.io.write_point_cloud(name + '.o3d-ascii.ply', pc, write_ascii=True)\n");
   const std::size_t n = 257;
   const PointSet p = make_points(n, Precision::Float64, 5);
   const PointAnalysis a = make_analysis(n);
@@ -1005,12 +1028,16 @@ TEST(Open3dPlyInterop, ReadsOurBinaryAndAsciiPlyWithNormalsAndColours) {
     bool ascii;
     bool analysis;
   };
-  const std::vector<Case> cases = {{"normals-bin.ply", false, false}, {"normals-ascii.ply", true, false},
-                                   {"analysis-bin.ply", false, true}, {"analysis-ascii.ply", true, true}};
+  const std::vector<Case> cases = {{"normals-bin.ply", false, false},
+                                   {"normals-ascii.ply", true, false},
+                                   {"analysis-bin.ply", false, true},
+                                   {"analysis-ascii.ply", true, true}};
   std::string command = std::string(ONERING_OPEN3D_PYTHON) + " '" + (dir / "read.py").string() + "'";
   for (const Case& c : cases) {
-    if (c.analysis) io::write_analysis_ply(dir / c.file, p, a, {.ascii = c.ascii});
-    else io::write_normals_ply(dir / c.file, p, a.normals, {.ascii = c.ascii});
+    if (c.analysis)
+      io::write_analysis_ply(dir / c.file, p, a, {.ascii = c.ascii});
+    else
+      io::write_normals_ply(dir / c.file, p, a.normals, {.ascii = c.ascii});
     command += " '" + (dir / c.file).string() + "'";
   }
   command += " > /dev/null 2>&1";

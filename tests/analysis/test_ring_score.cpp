@@ -112,8 +112,8 @@ TEST(RingScore, ReflexVertexIsPenalisedContinuously) {
     p.convexity = term;
     return ring_score(r.proj, r.ring, p).convexity;
   };
-  EXPECT_EQ(convexity(0.4, ConvexityTerm::Linear), 0.0);   // convex
-  EXPECT_GT(convexity(0.2, ConvexityTerm::Linear), 0.05);  // reflex
+  EXPECT_EQ(convexity(0.4, ConvexityTerm::Linear), 0.0);     // convex
+  EXPECT_GT(convexity(0.2, ConvexityTerm::Linear), 0.05);    // reflex
   EXPECT_LT(convexity(0.305, ConvexityTerm::Linear), 0.01);  // no jump at the transition
   EXPECT_GE(convexity(0.305, ConvexityTerm::Printed), kPi);  // as printed: beta^2 / pi >= pi at once
 }

@@ -74,7 +74,8 @@ bool near_crease(Shape s, const Eigen::Vector2d& uv, double e) {
 double surface_residual(Shape s, double c, double L, const Eigen::Vector3d& x, const Eigen::Vector3d& normal) {
   const double kappa = c / (1.5 * L);  // R = 1.5 L / c
   switch (s) {
-    case Shape::Flat: return std::abs(x.z());
+    case Shape::Flat:
+      return std::abs(x.z());
     case Shape::Cylinder: {
       const double R = 1 / kappa;
       return std::abs(std::hypot(x.x(), x.z() + R) - R);
@@ -83,9 +84,11 @@ double surface_residual(Shape s, double c, double L, const Eigen::Vector3d& x, c
       const double R = 1 / kappa;
       return std::abs((x - Eigen::Vector3d(0, 0, -R)).norm() - R);
     }
-    case Shape::Saddle: return std::abs(x.z() - 0.5 * kappa * (x.x() * x.x() - x.y() * x.y()));
+    case Shape::Saddle:
+      return std::abs(x.z() - 0.5 * kappa * (x.x() * x.x() - x.y() * x.y()));
     case Shape::Edge:
-    case Shape::Corner: return std::abs(normal.dot(x));  // every face passes through the origin
+    case Shape::Corner:
+      return std::abs(normal.dot(x));  // every face passes through the origin
   }
   return 1e300;
 }
@@ -315,9 +318,9 @@ TEST(Synthetic, TruthNormalsAreUnitAndMatchFiniteDifferences) {
           // At d, with normals on both (all) sides: the average of the faces.
           if (s == Shape::Edge) {
             const double e = 1e-3 * L;
-            const Eigen::Vector3d avg = (finite_difference_normal(s, c, L, {-e, 0.5 * L}) +
-                                         finite_difference_normal(s, c, L, {e, 0.5 * L}))
-                                            .normalized();
+            const Eigen::Vector3d avg =
+                (finite_difference_normal(s, c, L, {-e, 0.5 * L}) + finite_difference_normal(s, c, L, {e, 0.5 * L}))
+                    .normalized();
             EXPECT_LT((avg - patch.normal).norm(), 1e-9);
             EXPECT_EQ(patch.labels[patch.centre_index], ShapeClass::Edge);
           }
@@ -396,7 +399,7 @@ TEST(Synthetic, SmoothShapesHaveTheirLabelsAndFeaturesAreFound) {
   const Patch corner = make_patch(params(Shape::Corner, Pattern::Grid));
   for (std::size_t i = 0; i < corner.points.size(); ++i) {
     const auto& w = corner.uv[i];
-    const ShapeClass want = w.norm() < 1e-12                             ? ShapeClass::Corner
+    const ShapeClass want = w.norm() < 1e-12                         ? ShapeClass::Corner
                             : (std::abs(w.x()) < 1e-12 && w.y() < 0) ? ShapeClass::Edge
                                                                      : ShapeClass::Flat;
     EXPECT_EQ(corner.labels[i], want) << w.transpose();

@@ -13,10 +13,10 @@
 //  - (e) "within 2% of the exhaustive optimum": about a third of the cases are further off.
 
 #include "onering/analysis/analyze.hpp"
+#include "onering/analysis/normal_from_ring.hpp"
 #include "onering/core/error.hpp"
 #include "onering/evaluation/exhaustive_search.hpp"
 #include "onering/evaluation/synthetic_sweep.hpp"
-#include "onering/analysis/normal_from_ring.hpp"
 
 #include <gtest/gtest.h>
 
@@ -254,8 +254,8 @@ TEST(ExhaustiveSearch, FindsTheGridEightRingAndTheHexagonalSixRing) {
     EXPECT_TRUE(has_ring(r, eight));
     // The optimum is at most the 8-ring's score (at its true normal).
     ASSERT_TRUE(r.found);
-    EXPECT_LE(r.best.score.total(), evaluation::score_pair(g.d, g.neighbours, eight, Eigen::Vector3d::UnitZ(),
-                                                            small_k(12)).total() + 1e-12);
+    EXPECT_LE(r.best.score.total(),
+              evaluation::score_pair(g.d, g.neighbours, eight, Eigen::Vector3d::UnitZ(), small_k(12)).total() + 1e-12);
   }
   {
     // 12 neighbours of a hexagonal lattice: 6 at h, 6 at h sqrt3. The 6-ring is the first shell;

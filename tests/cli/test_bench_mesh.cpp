@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -15,7 +16,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #ifndef ONERING_CLI
@@ -51,8 +51,9 @@ double number(const std::string& s) {
 
 TEST(BenchMeshCli, WritesTable1ByClassAndClaims) {
   test::TempDir dir;
-  const CliResult r = run("bench mesh " + kSphere + " --n 3000 --variants vertices,uniform,contour --no-features -q --out " +
-                    (dir / "out").string());
+  const CliResult r =
+      run("bench mesh " + kSphere + " --n 3000 --variants vertices,uniform,contour --no-features -q --out " +
+          (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("claims:"), std::string::npos) << r.out;
   const auto table = read_csv(dir / "out" / "table1.csv");
@@ -83,13 +84,15 @@ TEST(BenchMeshCli, WritesTable1ByClassAndClaims) {
     ASSERT_EQ(claims[i].size(), 4u);
     EXPECT_TRUE(claims[i][1] == "PASS" || claims[i][1] == "FAIL" || claims[i][1] == "SKIP") << claims[i][1];
     any_fail = any_fail || claims[i][1] == "FAIL";
-    EXPECT_NE(r.out.find(claims[i][1] + " " + claims[i][0] + ":"), std::string::npos) << claims[i][0];
+    EXPECT_NE(r.out.find(claims[i][1] + " claim (" + claims[i][0] + "):"), std::string::npos) << claims[i][0];
   }
   bool contour_claim = false;
   for (const auto& c : claims) contour_claim = contour_claim || c[0] == "rms-vs-svd/contour";
   EXPECT_TRUE(contour_claim);
-  const CliResult strict = run("bench mesh " + kSphere + " --n 3000 --variants vertices,uniform,contour --no-features -q "
-                         "--strict --out " + (dir / "strict").string());
+  const CliResult strict = run("bench mesh " + kSphere +
+                               " --n 3000 --variants vertices,uniform,contour --no-features -q "
+                               "--strict --out " +
+                               (dir / "strict").string());
   EXPECT_EQ(strict.code, any_fail ? 1 : 0) << strict.out;
 }
 

@@ -9,13 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #ifndef ONERING_CLI
@@ -29,7 +29,6 @@ using test::CliRun;
 using test::csv_fields;
 
 CliRun run(const std::string& args) { return test::run_cli(ONERING_CLI, args); }
-
 
 struct Table {
   std::vector<std::string> header;

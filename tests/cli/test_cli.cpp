@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,7 +16,6 @@
 #include <numbers>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #ifndef ONERING_CLI
 #error "ONERING_CLI must name the onering executable"
@@ -45,8 +45,10 @@ std::string torus_xyz(int nu, int nv) {
 TEST(Cli, HelpListsTheWorkingSubcommandsAndExitsZero) {
   const CliRun r = run("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"analyze", "normals", "info", "params", "bench"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
-  for (const char* cmd : {"analyze", "normals", "info", "params", "bench"}) EXPECT_EQ(run(std::string(cmd) + " --help").code, 0) << cmd;
+  for (const char* cmd : {"analyze", "normals", "info", "params", "bench"})
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  for (const char* cmd : {"analyze", "normals", "info", "params", "bench"})
+    EXPECT_EQ(run(std::string(cmd) + " --help").code, 0) << cmd;
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
@@ -70,8 +72,8 @@ TEST(Cli, BadInputExitsOneNamesTheFileAndLeavesNoOutput) {
   const std::vector<Case> cases = {
       {"missing.xyz", "missing.xyz"},
       {"bad.xyz", "line 3"},
-      {"few.xyz", "smaller"},        // fewer points than k + 1: suggests a smaller k
-      {"nan.xyz", "--drop-invalid"}, // NaN rejected by default
+      {"few.xyz", "smaller"},         // fewer points than k + 1: suggests a smaller k
+      {"nan.xyz", "--drop-invalid"},  // NaN rejected by default
   };
   for (const Case& c : cases) {
     const std::string out = (dir / "out.ply").string();
@@ -85,7 +87,8 @@ TEST(Cli, BadInputExitsOneNamesTheFileAndLeavesNoOutput) {
     for (const auto& f : left) EXPECT_EQ(f.find(".tmp"), std::string::npos) << "temp file left: " << f;
   }
   // --drop-invalid reports the dropped point and succeeds
-  const CliRun ok = run("analyze " + (dir / "nan.xyz").string() + " -o " + (dir / "out.ply").string() + " --drop-invalid");
+  const CliRun ok =
+      run("analyze " + (dir / "nan.xyz").string() + " -o " + (dir / "out.ply").string() + " --drop-invalid");
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("dropped 1"), std::string::npos) << ok.out;
 }

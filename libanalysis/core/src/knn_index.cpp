@@ -15,9 +15,13 @@ namespace {
 struct CloudAdaptor {
   std::span<const Eigen::Vector3d> pts;
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts.size(); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][static_cast<Eigen::Index>(dim)]; }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return pts[i][static_cast<Eigen::Index>(dim)];
+  }
   template <class BBox>
-  bool kdtree_get_bbox(BBox& /*bb*/) const { return false; }
+  bool kdtree_get_bbox(BBox& /*bb*/) const {
+    return false;
+  }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3,
                                                  std::uint32_t>;
@@ -88,9 +92,12 @@ KnnTable compute_knn(const KnnIndex& index, std::size_t k, const RunControl& con
   table.k = k;
   table.indices.resize(n * k);
   table.dist2.resize(n * k);
-  parallel_for(n, control, [&](std::size_t i, int /*thread*/) {
-    index.neighbours_of(static_cast<std::uint32_t>(i), k, table.indices.data() + i * k, table.dist2.data() + i * k);
-  }, 1024);
+  parallel_for(
+      n, control,
+      [&](std::size_t i, int /*thread*/) {
+        index.neighbours_of(static_cast<std::uint32_t>(i), k, table.indices.data() + i * k, table.dist2.data() + i * k);
+      },
+      1024);
   return table;
 }
 

@@ -41,9 +41,12 @@ SoupTopology soup_topology(const TriangleSoup& soup) {
     std::size_t j = i, fwd = 0;
     while (j < halves.size() && halves[j].a == halves[i].a && halves[j].b == halves[i].b) fwd += halves[j++].forward;
     const std::size_t n = j - i;
-    if (n == 1) ++t.boundary_edges;
-    else if (n > 2) ++t.non_manifold_edges;
-    else if (fwd != 1) ++t.inconsistent_edges;
+    if (n == 1)
+      ++t.boundary_edges;
+    else if (n > 2)
+      ++t.non_manifold_edges;
+    else if (fwd != 1)
+      ++t.inconsistent_edges;
     i = j;
   }
   t.unreferenced_vertices = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
@@ -108,8 +111,10 @@ Mesh mesh_from_soup(const TriangleSoup& soup, SoupToMeshReport* report) {
     std::array<Mesh::VertexHandle, 3> c;
     for (std::size_t i = 0; i < 3; ++i) c[i] = m.add_vertex(m.point(v[i]));
     r.vertices_duplicated += 3;
-    if (m.add_face(c[0], c[1], c[2]).is_valid()) ++r.faces_added;
-    else ++r.faces_dropped;
+    if (m.add_face(c[0], c[1], c[2]).is_valid())
+      ++r.faces_added;
+    else
+      ++r.faces_dropped;
   }
   if (report) *report = r;
   return m;

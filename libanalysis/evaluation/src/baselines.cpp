@@ -51,7 +51,6 @@ struct TableNeighbourhood {
   [[nodiscard]] double weight(std::size_t j) const { return w == nullptr ? 1.0 : w[j]; }
 };
 
-
 struct PlaneFit {
   bool defined = false;
   Eigen::Vector3d u, v, w;      // tangent axes (u: largest spread) and normal, right-handed
@@ -213,8 +212,8 @@ void validate(std::span<const Eigen::Vector3d> points, const KnnTable& knn, cons
                          " must be finite and > 0");
   if (points.empty() && knn.indices.empty()) return;
   if (knn.k < params.k)
-    throw ParameterError("baseline_normals: the neighbour table has k = " + std::to_string(knn.k) + ", fewer than k = " +
-                         std::to_string(params.k));
+    throw ParameterError("baseline_normals: the neighbour table has k = " + std::to_string(knn.k) +
+                         ", fewer than k = " + std::to_string(params.k));
   if (knn.size() != points.size() || knn.indices.size() != points.size() * knn.k)
     throw ParameterError("baseline_normals: the neighbour table has " + std::to_string(knn.size()) + " rows for " +
                          std::to_string(points.size()) + " points");
@@ -290,8 +289,7 @@ std::vector<Eigen::Vector3d> baseline_normals(std::span<const Eigen::Vector3d> p
   // the normals are unoriented), and every point is refitted. Each round reads only the previous
   // round's buffer, so the result does not depend on the schedule.
   std::vector<Eigen::Vector3d> previous;
-  std::vector<std::vector<double>> weights(static_cast<std::size_t>(thread_count(control)),
-                                           std::vector<double>(k));
+  std::vector<std::vector<double>> weights(static_cast<std::size_t>(thread_count(control)), std::vector<double>(k));
   for (int round = 1; round <= params.reweight_rounds; ++round) {
     previous.swap(normals);
     normals.resize(n);

@@ -49,7 +49,8 @@ std::size_t baselines_k(const std::vector<Estimator>& methods) {
   return k;
 }
 
-EstimatorResult run_estimator(const Estimator& method, const PointSet& points, const KnnTable& knn, const RunControl& control) {
+EstimatorResult run_estimator(const Estimator& method, const PointSet& points, const KnnTable& knn,
+                              const RunControl& control) {
   EstimatorResult r;
   const auto t0 = std::chrono::steady_clock::now();
   if (method.kind == Estimator::Kind::Ours) {

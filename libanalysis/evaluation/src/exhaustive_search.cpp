@@ -4,11 +4,11 @@
 
 #include "onering/analysis/analyze.hpp"
 #include "onering/analysis/local_frame.hpp"
-#include "onering/core/error.hpp"
-#include "onering/evaluation/synthetic_sweep.hpp"
 #include "onering/analysis/normal_from_ring.hpp"
 #include "onering/analysis/ring_score.hpp"
 #include "onering/analysis/shape_models.hpp"
+#include "onering/core/error.hpp"
+#include "onering/evaluation/synthetic_sweep.hpp"
 
 #include "onering/core/parallel_for.hpp"
 
@@ -22,8 +22,8 @@
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <utility>
 #include <string>
+#include <utility>
 
 namespace onering::evaluation {
 
@@ -122,8 +122,8 @@ ExhaustiveResult exhaustive_ring_search(const Eigen::Vector3d& d, std::span<cons
   check(options.max_iterations >= 1, "exhaustive search: max_iterations must be >= 1");
   const std::size_t k = std::min(neighbours.size(), static_cast<std::size_t>(params.k));
   check(k <= static_cast<std::size_t>(options.max_k) && options.max_k <= 30,
-        "exhaustive search: k = " + std::to_string(k) + " means 2^k subsets; at most max_k = " +
-            std::to_string(options.max_k) + " (<= 30)");
+        "exhaustive search: k = " + std::to_string(k) +
+            " means 2^k subsets; at most max_k = " + std::to_string(options.max_k) + " (<= 30)");
   const std::size_t ks = std::min(neighbours.size(), static_cast<std::size_t>(params.shape_k));
   Search s{params, options, {}, {}, {}, {}, {}, {}, {}, {}};
   s.ring_q.assign(d, neighbours.first(k), params);
@@ -211,46 +211,46 @@ GapResult run_gap_comparison(const GapParams& params, const RunControl& control)
       out.cases.size(), control,
       [&](std::size_t i, int) {
         GapCase& c = out.cases[i];
-          synthetic::PatchParams pp;
-          pp.shape = c.shape;
-          pp.pattern = c.pattern;
-          pp.curvature = params.curvature;
-          pp.tangential_noise = c.tangential;
-          pp.normal_noise = c.normal;
-          pp.neighbours = params.k;
-          pp.seed = c.seed;
-          const synthetic::Patch patch = synthetic::make_patch(pp);
+        synthetic::PatchParams pp;
+        pp.shape = c.shape;
+        pp.pattern = c.pattern;
+        pp.curvature = params.curvature;
+        pp.tangential_noise = c.tangential;
+        pp.normal_noise = c.normal;
+        pp.neighbours = params.k;
+        pp.seed = c.seed;
+        const synthetic::Patch patch = synthetic::make_patch(pp);
 
-          const auto c0 = Clock::now();
-          const ExhaustiveResult ex = exhaustive_ring_search(patch.d, patch.neighbours, ap, params.search);
-          c.seconds = std::chrono::duration<double>(Clock::now() - c0).count();
-          c.subsets = ex.subsets;
-          c.valid_rings = ex.valid_rings;
-          c.optimum_found = ex.found;
+        const auto c0 = Clock::now();
+        const ExhaustiveResult ex = exhaustive_ring_search(patch.d, patch.neighbours, ap, params.search);
+        c.seconds = std::chrono::duration<double>(Clock::now() - c0).count();
+        c.subsets = ex.subsets;
+        c.valid_rings = ex.valid_rings;
+        c.optimum_found = ex.found;
+        if (ex.found) {
+          c.optimum = ex.best.score;
+          c.optimum_ring_size = static_cast<int>(ex.best.ring.size());
+        }
+
+        const PointResult h = analyze_neighbourhood(patch.d, patch.neighbours, ap, c.seed);
+        c.heuristic_found = h.status == PointStatus::Ok && h.ring.size() >= 3;
+        if (c.heuristic_found) {
+          RingMembers ring(h.ring.begin(), h.ring.end());
+          c.heuristic = score_pair(patch.d, patch.neighbours, ring, h.normal, ap);
+          c.heuristic_ring_size = static_cast<int>(ring.size());
+          Neighbourhood q;
+          q.assign(patch.d, std::span(patch.neighbours).first(static_cast<std::size_t>(params.k)), ap);
+          TangentProjection proj;
+          proj.project(q, h.normal);
+          std::vector<int> scratch;
+          c.heuristic_valid = ring_is_valid_under(q, proj, ring, scratch);
           if (ex.found) {
-            c.optimum = ex.best.score;
-            c.optimum_ring_size = static_cast<int>(ex.best.ring.size());
+            c.same_ring = same_members(ring, ex.best.ring);
+            c.normal_dot = std::abs(h.normal.dot(ex.best.normal));
+            c.abs_gap = c.heuristic.total() - c.optimum.total();
+            c.rel_gap = c.abs_gap / (c.optimum.total() + params.epsilon);
           }
-
-          const PointResult h = analyze_neighbourhood(patch.d, patch.neighbours, ap, c.seed);
-          c.heuristic_found = h.status == PointStatus::Ok && h.ring.size() >= 3;
-          if (c.heuristic_found) {
-            RingMembers ring(h.ring.begin(), h.ring.end());
-            c.heuristic = score_pair(patch.d, patch.neighbours, ring, h.normal, ap);
-            c.heuristic_ring_size = static_cast<int>(ring.size());
-            Neighbourhood q;
-            q.assign(patch.d, std::span(patch.neighbours).first(static_cast<std::size_t>(params.k)), ap);
-            TangentProjection proj;
-            proj.project(q, h.normal);
-            std::vector<int> scratch;
-            c.heuristic_valid = ring_is_valid_under(q, proj, ring, scratch);
-            if (ex.found) {
-              c.same_ring = same_members(ring, ex.best.ring);
-              c.normal_dot = std::abs(h.normal.dot(ex.best.normal));
-              c.abs_gap = c.heuristic.total() - c.optimum.total();
-              c.rel_gap = c.abs_gap / (c.optimum.total() + params.epsilon);
-            }
-          }
+        }
       },
       1);
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -21,7 +21,7 @@ namespace onering::evaluation {
 
 namespace {
 
-constexpr std::string_view kNames[] = {"vertices", "uniform",  "noise_low", "noise_med",
+constexpr std::string_view kNames[] = {"vertices",   "uniform", "noise_low", "noise_med",
                                        "noise_high", "stripes", "gradient",  "contour"};
 
 // FNV-1a: a stable 64-bit hash of a variant name, for the per-variant seeds.
@@ -65,7 +65,8 @@ class Gaussian {
 void validate(const MeshCaseParams& p) {
   if (p.n < 1) throw ParameterError("mesh cases: n must be at least 1");
   if (!(p.stripe_periods > 0)) throw ParameterError("mesh cases: stripe_periods must be > 0");
-  if (!(p.stripe_density > 0 && p.stripe_density <= 1)) throw ParameterError("mesh cases: stripe_density must be in (0, 1]");
+  if (!(p.stripe_density > 0 && p.stripe_density <= 1))
+    throw ParameterError("mesh cases: stripe_density must be in (0, 1]");
   if (!(p.gradient_min > 0 && p.gradient_min <= 1)) throw ParameterError("mesh cases: gradient_min must be in (0, 1]");
   if (p.density_axis < 0 || p.density_axis > 2) throw ParameterError("mesh cases: density_axis must be 0, 1 or 2");
   if (p.contour_axis < 0 || p.contour_axis > 2) throw ParameterError("mesh cases: contour_axis must be 0, 1 or 2");
@@ -82,7 +83,8 @@ class AreaSampler {
   std::pair<Eigen::Vector3d, std::size_t> operator()(Rng& rng) const {
     const double r = rng.uniform() * cdf_.back();
     const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), r);
-    const auto f = static_cast<std::size_t>(std::min<std::ptrdiff_t>(it - cdf_.begin(), static_cast<std::ptrdiff_t>(cdf_.size()) - 1));
+    const auto f = static_cast<std::size_t>(
+        std::min<std::ptrdiff_t>(it - cdf_.begin(), static_cast<std::ptrdiff_t>(cdf_.size()) - 1));
     const double s = std::sqrt(rng.uniform()), r2 = rng.uniform();
     const double u = 1.0 - s, v = s * (1.0 - r2), w = s * r2;
     const auto& t = mesh_.faces[f];
@@ -154,10 +156,14 @@ std::vector<MeshVariant> parse_variants(std::string_view list) {
 
 double variant_noise_sigma(MeshVariant v) {
   switch (v) {
-    case MeshVariant::NoiseLow: return 0.00125;
-    case MeshVariant::NoiseMed: return 0.006;
-    case MeshVariant::NoiseHigh: return 0.012;
-    default: return 0;
+    case MeshVariant::NoiseLow:
+      return 0.00125;
+    case MeshVariant::NoiseMed:
+      return 0.006;
+    case MeshVariant::NoiseHigh:
+      return 0.012;
+    default:
+      return 0;
   }
 }
 
@@ -224,7 +230,9 @@ MeshCase make_mesh_case(const ReferenceSurface& input, MeshVariant variant, cons
           c.truth.push_back(m.vertex_normals[v]);
         }
       break;
-    case MeshVariant::Uniform: sample_uniform(m, p.n, stream(p.seed, "uniform"), c); break;
+    case MeshVariant::Uniform:
+      sample_uniform(m, p.n, stream(p.seed, "uniform"), c);
+      break;
     case MeshVariant::NoiseLow:
     case MeshVariant::NoiseMed:
     case MeshVariant::NoiseHigh: {
@@ -237,21 +245,23 @@ MeshCase make_mesh_case(const ReferenceSurface& input, MeshVariant variant, cons
       break;
     }
     case MeshVariant::Stripes:
-      sample_density(m, p.n, stream(p.seed, name),
-                     [&](const Eigen::Vector3d& q) {
-                       const double phase = axis_coord(q) * p.stripe_periods;
-                       return phase - std::floor(phase) < 0.5 ? p.stripe_density : 1.0;
-                     },
-                     c);
+      sample_density(
+          m, p.n, stream(p.seed, name),
+          [&](const Eigen::Vector3d& q) {
+            const double phase = axis_coord(q) * p.stripe_periods;
+            return phase - std::floor(phase) < 0.5 ? p.stripe_density : 1.0;
+          },
+          c);
       break;
     case MeshVariant::Gradient:
-      sample_density(m, p.n, stream(p.seed, name),
-                     [&](const Eigen::Vector3d& q) {
-                       return 1.0 - (1.0 - p.gradient_min) * std::clamp(axis_coord(q), 0.0, 1.0);
-                     },
-                     c);
+      sample_density(
+          m, p.n, stream(p.seed, name),
+          [&](const Eigen::Vector3d& q) { return 1.0 - (1.0 - p.gradient_min) * std::clamp(axis_coord(q), 0.0, 1.0); },
+          c);
       break;
-    case MeshVariant::Contour: detail::sample_contours(m, p, stream(p.seed, name), c); break;
+    case MeshVariant::Contour:
+      detail::sample_contours(m, p, stream(p.seed, name), c);
+      break;
   }
   c.eval_indices = seeded_subset(c.points.size(), p.eval_n, splitmix64(p.seed ^ hash_name(name)) ^ 77);
   return c;

@@ -23,11 +23,11 @@
 
 namespace onering::synthetic {
 
-using detail::Design;
-using detail::Stream;
 using detail::contour_design;
+using detail::Design;
 using detail::lattice_design;
 using detail::random_design;
+using detail::Stream;
 
 namespace {
 
@@ -105,23 +105,34 @@ std::string num(double x) {
 
 std::string_view shape_name(Shape s) {
   switch (s) {
-    case Shape::Flat: return "flat";
-    case Shape::Cylinder: return "cylinder";
-    case Shape::Sphere: return "sphere";
-    case Shape::Saddle: return "saddle";
-    case Shape::Edge: return "edge";
-    case Shape::Corner: return "corner";
+    case Shape::Flat:
+      return "flat";
+    case Shape::Cylinder:
+      return "cylinder";
+    case Shape::Sphere:
+      return "sphere";
+    case Shape::Saddle:
+      return "saddle";
+    case Shape::Edge:
+      return "edge";
+    case Shape::Corner:
+      return "corner";
   }
   return "?";
 }
 
 std::string_view pattern_name(Pattern p) {
   switch (p) {
-    case Pattern::Grid: return "grid";
-    case Pattern::Hexagonal: return "hex";
-    case Pattern::Contours: return "contours";
-    case Pattern::EvenRandom: return "even";
-    case Pattern::Random: return "random";
+    case Pattern::Grid:
+      return "grid";
+    case Pattern::Hexagonal:
+      return "hex";
+    case Pattern::Contours:
+      return "contours";
+    case Pattern::EvenRandom:
+      return "even";
+    case Pattern::Random:
+      return "random";
   }
   return "?";
 }
@@ -140,12 +151,18 @@ std::optional<Pattern> parse_pattern(std::string_view name) {
 
 ShapeClass expected_class(Shape s) {
   switch (s) {
-    case Shape::Flat: return ShapeClass::Flat;
-    case Shape::Cylinder: return ShapeClass::Ridge;
-    case Shape::Sphere: return ShapeClass::Bowl;
-    case Shape::Saddle: return ShapeClass::Saddle;
-    case Shape::Edge: return ShapeClass::Edge;
-    case Shape::Corner: return ShapeClass::Corner;
+    case Shape::Flat:
+      return ShapeClass::Flat;
+    case Shape::Cylinder:
+      return ShapeClass::Ridge;
+    case Shape::Sphere:
+      return ShapeClass::Bowl;
+    case Shape::Saddle:
+      return ShapeClass::Saddle;
+    case Shape::Edge:
+      return ShapeClass::Edge;
+    case Shape::Corner:
+      return ShapeClass::Corner;
   }
   return ShapeClass::Flat;
 }
@@ -156,7 +173,8 @@ SurfacePoint surface_point(Shape shape, double curvature, double half_width, con
   const double kappa = curvature / (kRadiusPerHalfWidth * half_width);  // 1 / R
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   switch (shape) {
-    case Shape::Flat: return {{u, v, 0}, up, ShapeClass::Flat};
+    case Shape::Flat:
+      return {{u, v, 0}, up, ShapeClass::Flat};
     case Shape::Cylinder: {
       if (kappa == 0) return {{u, v, 0}, up, ShapeClass::Ridge};
       const double a = kappa * u, s = std::sin(a), h = std::sin(a / 2);
@@ -185,7 +203,8 @@ SurfacePoint surface_point(Shape shape, double curvature, double half_width, con
       }
       return out;
     }
-    case Shape::Corner: return corner_point(curvature, uv, feature_tolerance);
+    case Shape::Corner:
+      return corner_point(curvature, uv, feature_tolerance);
   }
   return {{u, v, 0}, up, ShapeClass::Flat};
 }
@@ -220,11 +239,21 @@ Patch make_patch(const PatchParams& p) {
   Stream pattern_rng(p.seed, 0), tangential_rng(p.seed, 1), normal_rng(p.seed, 2);
   Design design;
   switch (p.pattern) {
-    case Pattern::Grid: design = lattice_design(false, p.boundary, n); break;
-    case Pattern::Hexagonal: design = lattice_design(true, p.boundary, n); break;
-    case Pattern::Contours: design = contour_design(p); break;
-    case Pattern::EvenRandom: design = random_design(true, p.boundary, n, p.min_distance, pattern_rng); break;
-    case Pattern::Random: design = random_design(false, p.boundary, n, p.min_distance, pattern_rng); break;
+    case Pattern::Grid:
+      design = lattice_design(false, p.boundary, n);
+      break;
+    case Pattern::Hexagonal:
+      design = lattice_design(true, p.boundary, n);
+      break;
+    case Pattern::Contours:
+      design = contour_design(p);
+      break;
+    case Pattern::EvenRandom:
+      design = random_design(true, p.boundary, n, p.min_distance, pattern_rng);
+      break;
+    case Pattern::Random:
+      design = random_design(false, p.boundary, n, p.min_distance, pattern_rng);
+      break;
   }
 
   Patch out;

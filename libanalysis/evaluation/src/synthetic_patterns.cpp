@@ -16,7 +16,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-
 // A lattice point: exact integer squared distance (in h^2 for the grid; i^2 + ij + j^2 for the
 // triangular lattice) and two tie-breaking keys.
 struct LatticePoint {
@@ -134,8 +133,7 @@ Design contour_design(const PatchParams& p) {
 // throwing with minimum distance `min_distance` (d included); after 10000 consecutive misses the
 // throw starts over (deterministically, same stream).
 Design random_design(bool even, bool boundary, std::size_t n, double min_distance, Stream& rng) {
-  const double radius =
-      std::max(std::sqrt((boundary ? 2.0 : 1.0) * static_cast<double>(n) / kPi), 2 * min_distance);
+  const double radius = std::max(std::sqrt((boundary ? 2.0 : 1.0) * static_cast<double>(n) / kPi), 2 * min_distance);
   const auto draw = [&] {
     Eigen::Vector2d w = radius * rng.in_unit_disk();
     if (boundary) w.y() = std::abs(w.y());  // folding the disk onto v >= 0 keeps it uniform
@@ -149,9 +147,8 @@ Design random_design(bool even, bool boundary, std::size_t n, double min_distanc
     int misses = 0;
     while (out.uv.size() < n && misses < 10000) {
       const Eigen::Vector2d w = draw();
-      const bool ok = !even || std::none_of(out.uv.begin(), out.uv.end(), [&](const Eigen::Vector2d& q) {
-        return (q - w).squaredNorm() < min2;
-      });
+      const bool ok = !even || std::none_of(out.uv.begin(), out.uv.end(),
+                                            [&](const Eigen::Vector2d& q) { return (q - w).squaredNorm() < min2; });
       if (ok) {
         out.uv.push_back(w);
         misses = 0;

@@ -1,8 +1,8 @@
 // The known-surface sweep of section 7.1 (figures 6 and 7) and the stage timings of table 2.
 #include "onering/evaluation/synthetic_sweep.hpp"
 
-#include "onering/evaluation/baselines.hpp"
 #include "onering/core/error.hpp"
+#include "onering/evaluation/baselines.hpp"
 
 #include "onering/core/parallel_for.hpp"
 #include "onering/core/rng.hpp"
@@ -35,20 +35,23 @@ bool contains_or_empty(const std::vector<T>& list, T x) {
 
 std::uint64_t sample_seed(std::uint64_t seed, Shape s, Pattern p, bool boundary, double t, double n, int repeat) {
   std::uint64_t h = splitmix64(seed);
-  for (const std::uint64_t v :
-       {static_cast<std::uint64_t>(s), static_cast<std::uint64_t>(p), static_cast<std::uint64_t>(boundary),
-        static_cast<std::uint64_t>(std::llround(t * 1e6)), static_cast<std::uint64_t>(std::llround(n * 1e6)),
-        static_cast<std::uint64_t>(repeat)})
+  for (const std::uint64_t v : {static_cast<std::uint64_t>(s), static_cast<std::uint64_t>(p),
+                                static_cast<std::uint64_t>(boundary), static_cast<std::uint64_t>(std::llround(t * 1e6)),
+                                static_cast<std::uint64_t>(std::llround(n * 1e6)), static_cast<std::uint64_t>(repeat)})
     h = splitmix64(h ^ splitmix64(v + 0x51ed2701ULL));
   return h;
 }
 
 std::string_view method_name(Method m) {
   switch (m) {
-    case Method::Svd: return "svd";
-    case Method::Quadratic: return "quadratic";
-    case Method::Cubic: return "cubic";
-    case Method::Ours: return "ours";
+    case Method::Svd:
+      return "svd";
+    case Method::Quadratic:
+      return "quadratic";
+    case Method::Cubic:
+      return "cubic";
+    case Method::Ours:
+      return "ours";
   }
   return "?";
 }
@@ -118,37 +121,37 @@ SweepResult run_synthetic_sweep(const SweepParams& params, const RunControl& con
       out.samples.size(), control,
       [&](std::size_t i, int) {
         SweepSample& x = out.samples[i];
-          synthetic::PatchParams pp;
-          pp.shape = x.shape;
-          pp.pattern = x.pattern;
-          pp.boundary = x.boundary;
-          pp.curvature = params.curvature;
-          pp.tangential_noise = x.tangential;
-          pp.normal_noise = x.normal;
-          pp.neighbours = params.neighbours;
-          pp.contour_samples = params.contour_samples;
-          pp.contour_count = params.contour_count;
-          pp.seed = x.seed;
-          const synthetic::Patch patch = synthetic::make_patch(pp);
-          x.points = patch.points.size();
+        synthetic::PatchParams pp;
+        pp.shape = x.shape;
+        pp.pattern = x.pattern;
+        pp.boundary = x.boundary;
+        pp.curvature = params.curvature;
+        pp.tangential_noise = x.tangential;
+        pp.normal_noise = x.normal;
+        pp.neighbours = params.neighbours;
+        pp.contour_samples = params.contour_samples;
+        pp.contour_count = params.contour_count;
+        pp.seed = x.seed;
+        const synthetic::Patch patch = synthetic::make_patch(pp);
+        x.points = patch.points.size();
 
-          const auto c0 = Clock::now();
-          const PointResult r = analyze_neighbourhood(patch.d, patch.neighbours, params.analysis, x.seed,
-                                                      params.measure_stages ? &x.stages : nullptr);
-          x.seconds[static_cast<std::size_t>(Method::Ours)] = seconds_since(c0);
-          x.dot[static_cast<std::size_t>(Method::Ours)] = std::abs(r.normal.dot(patch.normal));
-          x.found = r.shape;
-          x.status = r.status;
-          x.ring_size = static_cast<int>(r.ring.size());
-          x.confidence = r.confidence;
-          for (const auto& [m, b] : {std::pair{Method::Svd, BaselineMethod::Svd},
-                                    std::pair{Method::Quadratic, BaselineMethod::Quadratic},
-                                    std::pair{Method::Cubic, BaselineMethod::Cubic}}) {
-            const auto c1 = Clock::now();
-            const Eigen::Vector3d nb = fit_normal(b, patch.d, patch.neighbours);
-            x.seconds[static_cast<std::size_t>(m)] = seconds_since(c1);
-            x.dot[static_cast<std::size_t>(m)] = std::abs(nb.dot(patch.normal));
-          }
+        const auto c0 = Clock::now();
+        const PointResult r = analyze_neighbourhood(patch.d, patch.neighbours, params.analysis, x.seed,
+                                                    params.measure_stages ? &x.stages : nullptr);
+        x.seconds[static_cast<std::size_t>(Method::Ours)] = seconds_since(c0);
+        x.dot[static_cast<std::size_t>(Method::Ours)] = std::abs(r.normal.dot(patch.normal));
+        x.found = r.shape;
+        x.status = r.status;
+        x.ring_size = static_cast<int>(r.ring.size());
+        x.confidence = r.confidence;
+        for (const auto& [m, b] :
+             {std::pair{Method::Svd, BaselineMethod::Svd}, std::pair{Method::Quadratic, BaselineMethod::Quadratic},
+              std::pair{Method::Cubic, BaselineMethod::Cubic}}) {
+          const auto c1 = Clock::now();
+          const Eigen::Vector3d nb = fit_normal(b, patch.d, patch.neighbours);
+          x.seconds[static_cast<std::size_t>(m)] = seconds_since(c1);
+          x.dot[static_cast<std::size_t>(m)] = std::abs(nb.dot(patch.normal));
+        }
       },
       8);
   out.seconds = seconds_since(t0);
@@ -192,8 +195,7 @@ std::vector<CurvePoint> figure_curves(const SweepResult& sweep) {
 
 bool SampleFilter::accepts(const SweepSample& s) const {
   return contains_or_empty(shapes, s.shape) && contains_or_empty(patterns, s.pattern) &&
-         (boundary < 0 || (boundary == 1) == s.boundary) && s.tangential <= max_tangential &&
-         s.normal <= max_normal;
+         (boundary < 0 || (boundary == 1) == s.boundary) && s.tangential <= max_tangential && s.normal <= max_normal;
 }
 
 MeanSd dot_statistics(const SweepResult& sweep, Method method, const SampleFilter& filter) {

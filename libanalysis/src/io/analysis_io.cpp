@@ -20,8 +20,8 @@ namespace {
 
 void check_count(const std::string& file, const std::string& what, std::size_t got, std::size_t n) {
   if (got != n)
-    bad_argument(file, what + " has " + std::to_string(got) + " entries, expected " + std::to_string(n) +
-                           " (one per point)");
+    bad_argument(file,
+                 what + " has " + std::to_string(got) + " entries, expected " + std::to_string(n) + " (one per point)");
 }
 
 /// Offsets well-formed (N + 1 entries, from 0, non-decreasing, ending at indices.size()).
@@ -53,8 +53,8 @@ void write_analysis_ply(const std::filesystem::path& file, const PointSet& point
   add_position_columns(vertex, points.positions, points.precision);
   add_normal_columns(vertex, analysis.normals);
   add_colour_columns(vertex, colours);
-  vertex.columns.push_back(PlyColumn::of_bytes("shape", PlyType::Int32,
-                                               reinterpret_cast<const std::uint8_t*>(analysis.shape.data()), 1));
+  vertex.columns.push_back(
+      PlyColumn::of_bytes("shape", PlyType::Int32, reinterpret_cast<const std::uint8_t*>(analysis.shape.data()), 1));
   vertex.columns.push_back(PlyColumn::of_doubles("feature_size", PlyType::Float32, analysis.feature_size));
   vertex.columns.push_back(PlyColumn::of_doubles("confidence", PlyType::Float32, analysis.confidence));
   vertex.columns.push_back(PlyColumn::of_doubles("noise_score", PlyType::Float32, analysis.noise_score));

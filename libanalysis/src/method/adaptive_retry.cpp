@@ -63,7 +63,8 @@ void retry_with_other_sizes(SearchState& s, const Eigen::Vector3d& d, const std:
     next[dir] = kk;
     ++tried;
     const std::size_t kks = std::max<std::size_t>(
-        3, static_cast<std::size_t>(std::lround(static_cast<double>(ks) * static_cast<double>(kk) / static_cast<double>(k))));
+        3, static_cast<std::size_t>(
+               std::lround(static_cast<double>(ks) * static_cast<double>(kk) / static_cast<double>(k))));
     set_neighbourhoods(s, d, kk, kks);
     // A neighbourhood that is nearly one-dimensional (the samples of one scan line or contour,
     // which a smaller k often leaves) fits a plane trivially: its scores say nothing.

@@ -20,8 +20,8 @@ namespace {
 
 // What the chosen model says about the reported normal and its sign.
 struct ModelOutcome {
-  double residual = 0;    // the confidence's noise term
-  bool one_sided = false; // the model has a convex side the normal points to
+  double residual = 0;     // the confidence's noise term
+  bool one_sided = false;  // the model has a convex side the normal points to
   int side = 1;
 };
 

@@ -210,8 +210,10 @@ std::size_t adopt_prefix(SearchState& s, bool greedy, const Eigen::Vector3d& n) 
     if (try_prefix(s, s.round_start, hi, n)) return hi;
     while (hi - lo > 1) {
       const std::size_t mid = (lo + hi) / 2;
-      if (try_prefix(s, s.round_start, mid, n)) lo = mid;
-      else hi = mid;
+      if (try_prefix(s, s.round_start, mid, n))
+        lo = mid;
+      else
+        hi = mid;
     }
     if (lo > 0) try_prefix(s, s.round_start, lo, n);  // leaves s.trial / s.cand_normal at lo
     return lo;

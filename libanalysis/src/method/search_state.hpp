@@ -66,8 +66,8 @@ struct SearchState {
   std::vector<double> delta;
   RingScorer scorer, pair_scorer;
   RingMembers pair_ring;
-  std::vector<char> member;          // per neighbour: in `trial`
-  std::vector<int> removed;          // the removal sequence of one round (indices into Q)
+  std::vector<char> member;  // per neighbour: in `trial`
+  std::vector<int> removed;  // the removal sequence of one round (indices into Q)
   RingMembers round_start, without;
   std::vector<double> prefix_score;  // e_p after each removal of the round (index = removals)
   std::vector<std::size_t> order;
@@ -90,7 +90,7 @@ struct SearchState {
   std::vector<int> seed_planes;
   std::vector<Eigen::Vector3d> wedge_normal;
   std::vector<Eigen::Vector3d> ridge_dirs;
-  int fixed_feature = -1;  // >= 0 while optimising a feature candidate (its normal is fixed)
+  int fixed_feature = -1;   // >= 0 while optimising a feature candidate (its normal is fixed)
   Candidate feature_start;  // the feature candidate's first ring
   std::vector<Eigen::Vector3d> sphere_dirs;
 
@@ -103,7 +103,9 @@ struct SearchState {
 class StageTimer {
  public:
   StageTimer(StageTimes* times, double StageTimes::*stage)
-      : times_(times), stage_(stage), start_(times ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{}) {}
+      : times_(times),
+        stage_(stage),
+        start_(times ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{}) {}
   ~StageTimer() {
     if (times_) times_->*stage_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }

@@ -25,16 +25,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstdint>
 #include <charconv>
-#include <limits>
-#include <optional>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -98,7 +98,8 @@ class RecordingImporter final : public OpenMesh::IO::ImporterT<OmMesh> {
 
 std::string lower_extension(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -399,7 +400,8 @@ void write_mesh(const std::filesystem::path& file, const TriangleSoup& soup, con
   const std::string name = file.string();
   const std::string ext = lower_extension(file);
   if (!is_mesh_extension(file))
-    detail::fail(name, "unsupported mesh format '" + detail::quote_token(ext) + "' (expected .ply, .off, .obj or .stl)");
+    detail::fail(name,
+                 "unsupported mesh format '" + detail::quote_token(ext) + "' (expected .ply, .off, .obj or .stl)");
   check_soup(name, soup, options);
   if (soup.positions.size() > std::numeric_limits<std::uint32_t>::max() ||
       soup.faces.size() > std::numeric_limits<std::uint32_t>::max())
@@ -418,9 +420,12 @@ void write_mesh(const std::filesystem::path& file, const TriangleSoup& soup, con
     return;
   }
   detail::write_atomically(file, [&](detail::OutputBuffer& out) {
-    if (ext == ".off") write_off(out, soup, options.vertex_normals);
-    else if (ext == ".obj") write_obj(out, soup, options.vertex_normals);
-    else write_stl(out, soup);
+    if (ext == ".off")
+      write_off(out, soup, options.vertex_normals);
+    else if (ext == ".obj")
+      write_obj(out, soup, options.vertex_normals);
+    else
+      write_stl(out, soup);
   });
 }
 

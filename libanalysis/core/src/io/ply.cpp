@@ -21,13 +21,17 @@ namespace {
 constexpr std::size_t type_size(PlyType t) {
   switch (t) {
     case PlyType::Int8:
-    case PlyType::UInt8: return 1;
+    case PlyType::UInt8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::UInt16: return 2;
+    case PlyType::UInt16:
+      return 2;
     case PlyType::Int32:
     case PlyType::UInt32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
   }
   return 0;
 }
@@ -36,25 +40,33 @@ constexpr bool is_integer(PlyType t) { return t != PlyType::Float32 && t != PlyT
 
 constexpr std::string_view type_name(PlyType t) {
   switch (t) {
-    case PlyType::Int8: return "char";
-    case PlyType::UInt8: return "uchar";
-    case PlyType::Int16: return "short";
-    case PlyType::UInt16: return "ushort";
-    case PlyType::Int32: return "int";
-    case PlyType::UInt32: return "uint";
-    case PlyType::Float32: return "float";
-    case PlyType::Float64: return "double";
+    case PlyType::Int8:
+      return "char";
+    case PlyType::UInt8:
+      return "uchar";
+    case PlyType::Int16:
+      return "short";
+    case PlyType::UInt16:
+      return "ushort";
+    case PlyType::Int32:
+      return "int";
+    case PlyType::UInt32:
+      return "uint";
+    case PlyType::Float32:
+      return "float";
+    case PlyType::Float64:
+      return "double";
   }
   return "?";
 }
 
 std::optional<PlyType> parse_type(std::string_view s) {
   static constexpr std::pair<std::string_view, PlyType> kNames[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
       {"float64", PlyType::Float64}};
   for (const auto& [name, type] : kNames)
     if (name == s) return type;
@@ -158,10 +170,15 @@ PlyHeader parse_header(const std::string& file, std::string_view data) {
       const std::string_view f = tok.next();
       const std::string_view version = tok.next();
       if (have_format) line_fail("second 'format' line");
-      if (f == "ascii") h.format = PlyFormat::Ascii;
-      else if (f == "binary_little_endian") h.format = PlyFormat::BinaryLE;
-      else if (f == "binary_big_endian") h.format = PlyFormat::BinaryBE;
-      else line_fail("unknown format '" + quote_token(f) + "' (expected ascii, binary_little_endian or binary_big_endian)");
+      if (f == "ascii")
+        h.format = PlyFormat::Ascii;
+      else if (f == "binary_little_endian")
+        h.format = PlyFormat::BinaryLE;
+      else if (f == "binary_big_endian")
+        h.format = PlyFormat::BinaryBE;
+      else
+        line_fail("unknown format '" + quote_token(f) +
+                  "' (expected ascii, binary_little_endian or binary_big_endian)");
       if (version != "1.0" || !tok.next().empty()) line_fail("expected 'format " + std::string(f) + " 1.0'");
       have_format = true;
     } else if (keyword == "element") {
@@ -243,14 +260,22 @@ T load(const char* p) {
 template <bool Swap>
 double decode(const char* p, PlyType t) {
   switch (t) {
-    case PlyType::Int8: return load<std::int8_t, Swap>(p);
-    case PlyType::UInt8: return load<std::uint8_t, Swap>(p);
-    case PlyType::Int16: return load<std::int16_t, Swap>(p);
-    case PlyType::UInt16: return load<std::uint16_t, Swap>(p);
-    case PlyType::Int32: return load<std::int32_t, Swap>(p);
-    case PlyType::UInt32: return load<std::uint32_t, Swap>(p);
-    case PlyType::Float32: return load<float, Swap>(p);
-    case PlyType::Float64: return load<double, Swap>(p);
+    case PlyType::Int8:
+      return load<std::int8_t, Swap>(p);
+    case PlyType::UInt8:
+      return load<std::uint8_t, Swap>(p);
+    case PlyType::Int16:
+      return load<std::int16_t, Swap>(p);
+    case PlyType::UInt16:
+      return load<std::uint16_t, Swap>(p);
+    case PlyType::Int32:
+      return load<std::int32_t, Swap>(p);
+    case PlyType::UInt32:
+      return load<std::uint32_t, Swap>(p);
+    case PlyType::Float32:
+      return load<float, Swap>(p);
+    case PlyType::Float64:
+      return load<double, Swap>(p);
   }
   return 0.0;
 }
@@ -258,14 +283,21 @@ double decode(const char* p, PlyType t) {
 template <bool Swap>
 std::int64_t decode_int(const char* p, PlyType t) {
   switch (t) {
-    case PlyType::Int8: return load<std::int8_t, Swap>(p);
-    case PlyType::UInt8: return load<std::uint8_t, Swap>(p);
-    case PlyType::Int16: return load<std::int16_t, Swap>(p);
-    case PlyType::UInt16: return load<std::uint16_t, Swap>(p);
-    case PlyType::Int32: return load<std::int32_t, Swap>(p);
-    case PlyType::UInt32: return load<std::uint32_t, Swap>(p);
+    case PlyType::Int8:
+      return load<std::int8_t, Swap>(p);
+    case PlyType::UInt8:
+      return load<std::uint8_t, Swap>(p);
+    case PlyType::Int16:
+      return load<std::int16_t, Swap>(p);
+    case PlyType::UInt16:
+      return load<std::uint16_t, Swap>(p);
+    case PlyType::Int32:
+      return load<std::int32_t, Swap>(p);
+    case PlyType::UInt32:
+      return load<std::uint32_t, Swap>(p);
     case PlyType::Float32:
-    case PlyType::Float64: break;  // the header parser only lets integer types reach this
+    case PlyType::Float64:
+      break;  // the header parser only lets integer types reach this
   }
   return 0;
 }
@@ -292,14 +324,20 @@ class PlyDataReader {
   template <class OnRow>
   void read(const PlyElement& e, std::span<const int> slots, int list_property, OnRow&& on_row) {
     switch (header_.format) {
-      case PlyFormat::Ascii: read_ascii(e, slots, list_property, on_row); break;
+      case PlyFormat::Ascii:
+        read_ascii(e, slots, list_property, on_row);
+        break;
       case PlyFormat::BinaryLE:
-        if constexpr (std::endian::native == std::endian::little) read_binary<false>(e, slots, list_property, on_row);
-        else read_binary<true>(e, slots, list_property, on_row);
+        if constexpr (std::endian::native == std::endian::little)
+          read_binary<false>(e, slots, list_property, on_row);
+        else
+          read_binary<true>(e, slots, list_property, on_row);
         break;
       case PlyFormat::BinaryBE:
-        if constexpr (std::endian::native == std::endian::big) read_binary<false>(e, slots, list_property, on_row);
-        else read_binary<true>(e, slots, list_property, on_row);
+        if constexpr (std::endian::native == std::endian::big)
+          read_binary<false>(e, slots, list_property, on_row);
+        else
+          read_binary<true>(e, slots, list_property, on_row);
         break;
     }
     last_ = &e;
@@ -314,8 +352,8 @@ class PlyDataReader {
     if (header_.format != PlyFormat::Ascii) {
       if (pos_ != data_.size()) {
         const std::string after = last_ != nullptr ? "after element " + last_->name : "after the header";
-        fail(file_, after + ": " + std::to_string(data_.size() - pos_) +
-                        " bytes of unexpected data at the end of the file");
+        fail(file_,
+             after + ": " + std::to_string(data_.size() - pos_) + " bytes of unexpected data at the end of the file");
       }
       return;
     }
@@ -410,8 +448,8 @@ class PlyDataReader {
     while (pos_ < data_.size()) {
       const char* begin = data_.data() + pos_;
       const void* nl = std::memchr(begin, '\n', data_.size() - pos_);
-      const std::size_t len = nl != nullptr ? static_cast<std::size_t>(static_cast<const char*>(nl) - begin)
-                                            : data_.size() - pos_;
+      const std::size_t len =
+          nl != nullptr ? static_cast<std::size_t>(static_cast<const char*>(nl) - begin) : data_.size() - pos_;
       line = std::string_view(begin, len);
       pos_ += len + (nl != nullptr ? 1 : 0);
       ++line_no_;
@@ -436,7 +474,8 @@ class PlyDataReader {
         const std::string_view t = tok.next();
         if (t.empty()) {
           const std::size_t found = Tokens(line).count();
-          if (e.has_lists) row_fail(std::to_string(found) + " values are too few for the properties of element " + e.name);
+          if (e.has_lists)
+            row_fail(std::to_string(found) + " values are too few for the properties of element " + e.name);
           row_fail("expected " + std::to_string(e.properties.size()) + " values, found " + std::to_string(found));
         }
         ++used;
@@ -521,22 +560,26 @@ VertexLayout vertex_layout(const std::string& file, const PlyElement& vertex) {
     for (std::size_t c = 0; c < 3; ++c) layout.slots[static_cast<std::size_t>(n[c])] = static_cast<int>(3 + c);
   }
   layout.precision = vertex.properties[static_cast<std::size_t>(xyz[0])].type == PlyType::Float32 ? Precision::Float32
-                                                                                                : Precision::Float64;
+                                                                                                  : Precision::Float64;
   return layout;
 }
 
 /// A reserve() size that a hostile header count cannot blow up: rows need >= 1 byte (binary rows
 /// were checked against the file size) or 2 bytes per property (ASCII).
 std::size_t plausible_rows(const PlyHeader& h, const PlyElement& e, std::size_t data_size) {
-  const std::size_t per_row = std::max<std::size_t>(1, h.format == PlyFormat::Ascii ? 2 * e.properties.size() : e.row_size);
+  const std::size_t per_row =
+      std::max<std::size_t>(1, h.format == PlyFormat::Ascii ? 2 * e.properties.size() : e.row_size);
   return static_cast<std::size_t>(std::min<std::uint64_t>(e.count, data_size / per_row + 1));
 }
 
 const char* format_name(PlyFormat f) {
   switch (f) {
-    case PlyFormat::Ascii: return "ply-ascii";
-    case PlyFormat::BinaryLE: return "ply-binary-le";
-    case PlyFormat::BinaryBE: return "ply-binary-be";
+    case PlyFormat::Ascii:
+      return "ply-ascii";
+    case PlyFormat::BinaryLE:
+      return "ply-binary-le";
+    case PlyFormat::BinaryBE:
+      return "ply-binary-be";
   }
   return "ply";
 }
@@ -649,8 +692,10 @@ namespace {
 
 double column_value(const PlyColumn& c, std::size_t i) {
   switch (c.source) {
-    case PlyColumn::Source::Double: return static_cast<const double*>(c.data)[i * c.stride];
-    case PlyColumn::Source::Byte: return static_cast<double>(static_cast<const std::uint8_t*>(c.data)[i * c.stride]);
+    case PlyColumn::Source::Double:
+      return static_cast<const double*>(c.data)[i * c.stride];
+    case PlyColumn::Source::Byte:
+      return static_cast<double>(static_cast<const std::uint8_t*>(c.data)[i * c.stride]);
     case PlyColumn::Source::ListSize: {
       const auto* offsets = static_cast<const std::uint32_t*>(c.data);
       return static_cast<double>(offsets[i + 1] - offsets[i]);
@@ -682,14 +727,22 @@ char* store_le(char* p, T v) {
 
 char* encode_binary(char* p, PlyType t, double v) {
   switch (t) {
-    case PlyType::Int8: return store_le(p, clamp_integer<std::int8_t>(v));
-    case PlyType::UInt8: return store_le(p, clamp_integer<std::uint8_t>(v));
-    case PlyType::Int16: return store_le(p, clamp_integer<std::int16_t>(v));
-    case PlyType::UInt16: return store_le(p, clamp_integer<std::uint16_t>(v));
-    case PlyType::Int32: return store_le(p, clamp_integer<std::int32_t>(v));
-    case PlyType::UInt32: return store_le(p, clamp_integer<std::uint32_t>(v));
-    case PlyType::Float32: return store_le(p, static_cast<float>(v));
-    case PlyType::Float64: return store_le(p, v);
+    case PlyType::Int8:
+      return store_le(p, clamp_integer<std::int8_t>(v));
+    case PlyType::UInt8:
+      return store_le(p, clamp_integer<std::uint8_t>(v));
+    case PlyType::Int16:
+      return store_le(p, clamp_integer<std::int16_t>(v));
+    case PlyType::UInt16:
+      return store_le(p, clamp_integer<std::uint16_t>(v));
+    case PlyType::Int32:
+      return store_le(p, clamp_integer<std::int32_t>(v));
+    case PlyType::UInt32:
+      return store_le(p, clamp_integer<std::uint32_t>(v));
+    case PlyType::Float32:
+      return store_le(p, static_cast<float>(v));
+    case PlyType::Float64:
+      return store_le(p, v);
   }
   return p;
 }
@@ -700,14 +753,30 @@ char* encode_ascii(char* p, PlyType t, double v) {
   char* const end = p + kAsciiNumberBound;
   std::to_chars_result r{};
   switch (t) {
-    case PlyType::Float32: r = std::to_chars(p, end, static_cast<float>(v)); break;
-    case PlyType::Float64: r = std::to_chars(p, end, v); break;
-    case PlyType::Int8: r = std::to_chars(p, end, clamp_integer<std::int8_t>(v)); break;
-    case PlyType::UInt8: r = std::to_chars(p, end, clamp_integer<std::uint8_t>(v)); break;
-    case PlyType::Int16: r = std::to_chars(p, end, clamp_integer<std::int16_t>(v)); break;
-    case PlyType::UInt16: r = std::to_chars(p, end, clamp_integer<std::uint16_t>(v)); break;
-    case PlyType::Int32: r = std::to_chars(p, end, clamp_integer<std::int32_t>(v)); break;
-    case PlyType::UInt32: r = std::to_chars(p, end, clamp_integer<std::uint32_t>(v)); break;
+    case PlyType::Float32:
+      r = std::to_chars(p, end, static_cast<float>(v));
+      break;
+    case PlyType::Float64:
+      r = std::to_chars(p, end, v);
+      break;
+    case PlyType::Int8:
+      r = std::to_chars(p, end, clamp_integer<std::int8_t>(v));
+      break;
+    case PlyType::UInt8:
+      r = std::to_chars(p, end, clamp_integer<std::uint8_t>(v));
+      break;
+    case PlyType::Int16:
+      r = std::to_chars(p, end, clamp_integer<std::int16_t>(v));
+      break;
+    case PlyType::UInt16:
+      r = std::to_chars(p, end, clamp_integer<std::uint16_t>(v));
+      break;
+    case PlyType::Int32:
+      r = std::to_chars(p, end, clamp_integer<std::int32_t>(v));
+      break;
+    case PlyType::UInt32:
+      r = std::to_chars(p, end, clamp_integer<std::uint32_t>(v));
+      break;
   }
   return r.ptr;
 }

@@ -8,13 +8,13 @@
 #include "io/text_formats.hpp"
 #include "onering/core/error.hpp"
 
+#include <sys/mman.h>
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <string_view>
-#include <sys/mman.h>
-#include <unistd.h>
 #include <utility>
 
 namespace onering::io {
@@ -67,8 +67,10 @@ ByteBuffer::ByteBuffer(std::size_t capacity) : capacity_(capacity) {
 }
 
 ByteBuffer::~ByteBuffer() {
-  if (mapped_ != 0) ::munmap(data_, mapped_);
-  else delete[] data_;
+  if (mapped_ != 0)
+    ::munmap(data_, mapped_);
+  else
+    delete[] data_;
 }
 
 ByteBuffer::ByteBuffer(ByteBuffer&& other) noexcept
@@ -223,21 +225,34 @@ ReadResult read_points(const std::filesystem::path& file, const ReadOptions& opt
   const std::string ext = lower(file.extension().string());
   enum class Kind : std::uint8_t { Ply, Text, Csv, Off, Obj };
   Kind kind = Kind::Text;
-  if (ext == ".ply") kind = Kind::Ply;
-  else if (ext == ".xyz" || ext == ".xyzn" || ext == ".pts" || ext == ".pwn" || ext == ".txt") kind = Kind::Text;
-  else if (ext == ".csv") kind = Kind::Csv;
-  else if (ext == ".off") kind = Kind::Off;
-  else if (ext == ".obj") kind = Kind::Obj;
-  else if (ext.empty()) detail::fail(name, "no file extension (supported: " + std::string(kSupported) + ")");
-  else detail::fail(name, "unknown extension '" + detail::quote_token(ext) + "' (supported: " + std::string(kSupported) + ")");
+  if (ext == ".ply")
+    kind = Kind::Ply;
+  else if (ext == ".xyz" || ext == ".xyzn" || ext == ".pts" || ext == ".pwn" || ext == ".txt")
+    kind = Kind::Text;
+  else if (ext == ".csv")
+    kind = Kind::Csv;
+  else if (ext == ".off")
+    kind = Kind::Off;
+  else if (ext == ".obj")
+    kind = Kind::Obj;
+  else if (ext.empty())
+    detail::fail(name, "no file extension (supported: " + std::string(kSupported) + ")");
+  else
+    detail::fail(name,
+                 "unknown extension '" + detail::quote_token(ext) + "' (supported: " + std::string(kSupported) + ")");
 
   const detail::FileData data = detail::load_file(file);
   switch (kind) {
-    case Kind::Ply: return detail::read_ply_points(name, data.view(), options);
-    case Kind::Text: return detail::read_text_points(name, data.view(), false, options);
-    case Kind::Csv: return detail::read_text_points(name, data.view(), true, options);
-    case Kind::Off: return detail::read_off_vertices(name, data.view(), options);
-    case Kind::Obj: return detail::read_obj_vertices(name, data.view(), options);
+    case Kind::Ply:
+      return detail::read_ply_points(name, data.view(), options);
+    case Kind::Text:
+      return detail::read_text_points(name, data.view(), false, options);
+    case Kind::Csv:
+      return detail::read_text_points(name, data.view(), true, options);
+    case Kind::Off:
+      return detail::read_off_vertices(name, data.view(), options);
+    case Kind::Obj:
+      return detail::read_obj_vertices(name, data.view(), options);
   }
   return {};
 }
@@ -253,8 +268,8 @@ namespace {
 
 void check_count(const std::string& file, const std::string& what, std::size_t got, std::size_t n) {
   if (got != n)
-    bad_argument(file, what + " has " + std::to_string(got) + " entries, expected " + std::to_string(n) +
-                           " (one per point)");
+    bad_argument(file,
+                 what + " has " + std::to_string(got) + " entries, expected " + std::to_string(n) + " (one per point)");
 }
 
 }  // namespace
@@ -274,13 +289,13 @@ void write_point_ply(const std::filesystem::path& file, const PointTable& table,
     add_colour_columns(vertex, table.colours);
   }
   for (const ScalarColumn& s : table.scalars) {
-    const bool printable = !s.name.empty() && std::all_of(s.name.begin(), s.name.end(), [](char c) {
-      return c > ' ' && c < 0x7f;
-    });
-    if (!printable) bad_argument(name, "scalar column name '" + detail::quote_token(s.name) +
-                                           "' is not a PLY property name (empty, blank or non-ASCII)");
-    const bool taken = std::any_of(vertex.columns.begin(), vertex.columns.end(),
-                                   [&](const PlyColumn& c) { return c.name == s.name; });
+    const bool printable =
+        !s.name.empty() && std::all_of(s.name.begin(), s.name.end(), [](char c) { return c > ' ' && c < 0x7f; });
+    if (!printable)
+      bad_argument(name, "scalar column name '" + detail::quote_token(s.name) +
+                             "' is not a PLY property name (empty, blank or non-ASCII)");
+    const bool taken =
+        std::any_of(vertex.columns.begin(), vertex.columns.end(), [&](const PlyColumn& c) { return c.name == s.name; });
     if (taken) bad_argument(name, "scalar column name '" + s.name + "' is used twice");
     check_count(name, "scalar column '" + s.name + "'", s.values.size(), n);
     const PlyType t = s.type == ScalarColumn::Type::Int32     ? PlyType::Int32

@@ -144,9 +144,9 @@ ReadResult read_text_points(const std::string& file, std::string_view data, bool
   data = skip_bom(data);
   ReadResult result;
   result.points.precision = Precision::Float64;
-  std::size_t columns = 0;      // decided by the first data line
-  std::size_t first_line = 0;   // the line that decided it
-  std::size_t rows = 0;         // data lines, dropped ones included
+  std::size_t columns = 0;     // decided by the first data line
+  std::size_t first_line = 0;  // the line that decided it
+  std::size_t rows = 0;        // data lines, dropped ones included
   bool seen_content = false;
   std::optional<std::uint64_t> declared;  // from a point-count first line
   std::size_t declared_line = 0;
@@ -187,8 +187,9 @@ ReadResult read_text_points(const std::string& file, std::string_view data, bool
     }
     if (rows == 0) {
       // Room for the whole file at this line length (the shortest possible line is "0 0 0").
-      const std::size_t estimate = declared ? static_cast<std::size_t>(std::min<std::uint64_t>(*declared, data.size() / 6 + 1))
-                                            : data.size() / (line.size() + 1) + 1;
+      const std::size_t estimate =
+          declared ? static_cast<std::size_t>(std::min<std::uint64_t>(*declared, data.size() / 6 + 1))
+                   : data.size() / (line.size() + 1) + 1;
       reserve_points(result.points, estimate, columns == 6);
     }
     std::array<double, kMaxColumns> v{};
@@ -257,12 +258,14 @@ ReadResult read_off_vertices(const std::string& file, std::string_view data, con
                          parse_number(cf.token[1], other) == NumberStatus::Ok &&
                          (cf.count == 2 || parse_number(cf.token[2], other) == NumberStatus::Ok);
   if (!counts_ok)
-    fail(file, at_line(counts_line) + "expected the counts 'VERTICES FACES EDGES', found '" + quote_token(counts) + "'");
+    fail(file,
+         at_line(counts_line) + "expected the counts 'VERTICES FACES EDGES', found '" + quote_token(counts) + "'");
 
   ReadResult result;
   result.format = "off";
   result.points.precision = Precision::Float64;
-  reserve_points(result.points, static_cast<std::size_t>(std::min<std::uint64_t>(nv, data.size() / 6 + 1)), with_normals);
+  reserve_points(result.points, static_cast<std::size_t>(std::min<std::uint64_t>(nv, data.size() / 6 + 1)),
+                 with_normals);
   const std::size_t need = with_normals ? 6 : 3;
   for (std::uint64_t v = 0; v < nv; ++v) {
     if (!next_off_line(lines, line))

@@ -22,8 +22,8 @@ struct StageTimes {
 
 /// Extra, optional outputs of analyze().
 struct AnalysisReport {
-  StageTimes times;               ///< filled only when `measure_stages` was set
-  bool measure_stages = false;    ///< set before the call to time the stages (costs a few %)
+  StageTimes times;                           ///< filled only when `measure_stages` was set
+  bool measure_stages = false;                ///< set before the call to time the stages (costs a few %)
   std::array<std::size_t, 3> status_count{};  ///< points per PointStatus
 };
 

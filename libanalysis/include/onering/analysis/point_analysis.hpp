@@ -27,8 +27,8 @@ std::array<std::uint8_t, 3> shape_colour(ShapeClass s);
 /// How the analysis of one point ended. Anything but Ok comes with confidence 0.
 enum class PointStatus : std::uint8_t {
   Ok = 0,
-  NoValidRing = 1,   ///< no (one-ring, normal) pair passed validation; fallback: SVD normal, empty ring
-  Degenerate = 2,    ///< fewer than 3 distinct, non-collinear neighbours; fallback: SVD normal or (0,0,1)
+  NoValidRing = 1,  ///< no (one-ring, normal) pair passed validation; fallback: SVD normal, empty ring
+  Degenerate = 2,   ///< fewer than 3 distinct, non-collinear neighbours; fallback: SVD normal or (0,0,1)
 };
 std::string_view status_name(PointStatus s);
 
@@ -61,7 +61,7 @@ struct PointAnalysis {
   /// point that is not an exact copy of an earlier one). Copies share that point's results, and
   /// consumers that need distinct points (soups, meshes) use the points with first_of[i] == i.
   std::vector<std::uint32_t> first_of;
-  std::size_t duplicates_merged = 0;     ///< input points that were exact copies of an earlier point
+  std::size_t duplicates_merged = 0;  ///< input points that were exact copies of an earlier point
 
   [[nodiscard]] std::size_t size() const { return normals.size(); }
   /// True when input point i is the first at its position.

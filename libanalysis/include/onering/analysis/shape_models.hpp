@@ -25,10 +25,10 @@ inline constexpr int kSmoothModelCount = 4;
 
 /// One fitted model.
 struct ModelFit {
-  double score = std::numeric_limits<double>::infinity();  ///< e_s (infinity: not fitted)
+  double score = std::numeric_limits<double>::infinity();     ///< e_s (infinity: not fitted)
   double residual = std::numeric_limits<double>::infinity();  ///< e_s without the model's penalties
-  double alpha = 0;   ///< curving angle alpha of section 5, radians (0 for flat)
-  int side = 1;       ///< +1: the surface curves away below the tangent plane (n points to the convex side); -1: above
+  double alpha = 0;  ///< curving angle alpha of section 5, radians (0 for flat)
+  int side = 1;      ///< +1: the surface curves away below the tangent plane (n points to the convex side); -1: above
 };
 
 /// All smooth models at one normal.

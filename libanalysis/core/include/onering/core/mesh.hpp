@@ -40,7 +40,7 @@ using Mesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
 /// Triangles over a point array (V positions, F index triples). Faces may share vertices in any
 /// way, including non-manifold; `precision` is that of the source, kept by the writers.
 struct TriangleSoup {
-  std::vector<Eigen::Vector3d> positions;          ///< V positions
+  std::vector<Eigen::Vector3d> positions;           ///< V positions
   std::vector<std::array<std::uint32_t, 3>> faces;  ///< F triangles, counter-clockwise seen from outside
   Precision precision = Precision::Float64;
 
@@ -55,11 +55,11 @@ TriangleSoup triangulate_polygons(std::vector<Eigen::Vector3d> positions,
 
 /// Edges and vertices of a soup that a manifold mesh cannot hold as they are.
 struct SoupTopology {
-  std::size_t boundary_edges = 0;        ///< edges of exactly one face
-  std::size_t non_manifold_edges = 0;    ///< edges of three or more faces
-  std::size_t inconsistent_edges = 0;    ///< edges of two faces that traverse it the same way
-  std::size_t non_manifold_vertices = 0; ///< vertices whose faces form more than one fan
-  std::size_t unreferenced_vertices = 0; ///< vertices of no face
+  std::size_t boundary_edges = 0;         ///< edges of exactly one face
+  std::size_t non_manifold_edges = 0;     ///< edges of three or more faces
+  std::size_t inconsistent_edges = 0;     ///< edges of two faces that traverse it the same way
+  std::size_t non_manifold_vertices = 0;  ///< vertices whose faces form more than one fan
+  std::size_t unreferenced_vertices = 0;  ///< vertices of no face
 };
 
 /// Counts the soup's boundary, non-manifold and inconsistently oriented edges and its

@@ -28,9 +28,9 @@ struct PointSet {
 /// Exact duplicates merged: the analysis runs on `unique`, results are scattered back through
 /// `representative`, so the output keeps every input point in input order.
 struct DuplicateMerge {
-  std::vector<Eigen::Vector3d> unique;          ///< M <= N distinct positions
-  std::vector<std::uint32_t> representative;    ///< N entries: input point -> index into `unique`
-  std::vector<std::uint32_t> first_input;       ///< M entries: unique point -> its first input index
+  std::vector<Eigen::Vector3d> unique;        ///< M <= N distinct positions
+  std::vector<std::uint32_t> representative;  ///< N entries: input point -> index into `unique`
+  std::vector<std::uint32_t> first_input;     ///< M entries: unique point -> its first input index
   [[nodiscard]] std::size_t duplicates() const { return representative.size() - unique.size(); }
 };
 

@@ -13,7 +13,9 @@ constexpr std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-constexpr std::uint64_t point_seed(std::uint64_t seed, std::uint64_t index) { return splitmix64(seed ^ splitmix64(index)); }
+constexpr std::uint64_t point_seed(std::uint64_t seed, std::uint64_t index) {
+  return splitmix64(seed ^ splitmix64(index));
+}
 
 class Rng {
  public:

@@ -4,12 +4,12 @@
 /// and 10), run the same way for every case: our analysis, and the SVD, quadratic and cubic
 /// fits "calculated using one round of normal-based weighting (Vanco and Brunnett, 2007)".
 
-#include "onering/evaluation/baselines.hpp"
-#include "onering/core/knn_index.hpp"
 #include "onering/analysis/params.hpp"
 #include "onering/analysis/point_analysis.hpp"
+#include "onering/core/knn_index.hpp"
 #include "onering/core/point_set.hpp"
 #include "onering/core/run_control.hpp"
+#include "onering/evaluation/baselines.hpp"
 
 #include <Eigen/Core>
 
@@ -47,6 +47,6 @@ struct EstimatorResult {
 /// knn.size() == points.size()); ours computes its own neighbourhoods.
 /// \throws what analyze() and baseline_normals() throw.
 EstimatorResult run_estimator(const Estimator& method, const PointSet& points, const KnnTable& knn,
-                        const RunControl& control = {});
+                              const RunControl& control = {});
 
 }  // namespace onering::evaluation

@@ -52,10 +52,10 @@ PairScore score_pair(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> 
                      const Eigen::Vector3d& normal, const AnalysisParams& params);
 
 struct ExhaustiveOptions {
-  int max_iterations = 8;               ///< order <-> normal rounds per subset and start
-  double fixed_point_tolerance = 1e-12; ///< |n_next - n| below this (and the same order): converged
-  int max_k = 20;                       ///< refuse larger neighbourhoods (2^k subsets)
-  bool keep_valid = false;              ///< also return every valid pair (ExhaustiveResult::valid)
+  int max_iterations = 8;                ///< order <-> normal rounds per subset and start
+  double fixed_point_tolerance = 1e-12;  ///< |n_next - n| below this (and the same order): converged
+  int max_k = 20;                        ///< refuse larger neighbourhoods (2^k subsets)
+  bool keep_valid = false;               ///< also return every valid pair (ExhaustiveResult::valid)
 };
 
 /// One valid (one-ring, normal) pair of the enumeration.
@@ -66,10 +66,10 @@ struct ScoredRing {
 };
 
 struct ExhaustiveResult {
-  bool found = false;  ///< some subset gave a valid pair
-  ScoredRing best;     ///< the optimum (lowest PairScore::total(); the first found on ties)
-  std::size_t subsets = 0;      ///< subsets of >= 3 points enumerated
-  std::size_t valid_rings = 0;  ///< subsets with at least one valid pair
+  bool found = false;             ///< some subset gave a valid pair
+  ScoredRing best;                ///< the optimum (lowest PairScore::total(); the first found on ties)
+  std::size_t subsets = 0;        ///< subsets of >= 3 points enumerated
+  std::size_t valid_rings = 0;    ///< subsets with at least one valid pair
   std::vector<ScoredRing> valid;  ///< with ExhaustiveOptions::keep_valid: the best pair of each valid subset
 };
 
@@ -109,16 +109,16 @@ struct GapCase {
   int repeat = 0;
   std::uint64_t seed = 0;
   std::size_t subsets = 0, valid_rings = 0;
-  bool optimum_found = false;   ///< the enumeration found a valid pair
-  bool heuristic_found = false; ///< the heuristic returned a one-ring (status Ok)
-  bool heuristic_valid = false; ///< and it is valid under its normal (ring_is_valid_under)
+  bool optimum_found = false;    ///< the enumeration found a valid pair
+  bool heuristic_found = false;  ///< the heuristic returned a one-ring (status Ok)
+  bool heuristic_valid = false;  ///< and it is valid under its normal (ring_is_valid_under)
   PairScore optimum, heuristic;
   int optimum_ring_size = 0, heuristic_ring_size = 0;
-  bool same_ring = false;       ///< same member set
-  double normal_dot = 0;        ///< |<optimum normal, heuristic normal>|
-  double abs_gap = 0;           ///< heuristic - optimum (both found; else 0)
-  double rel_gap = 0;           ///< abs_gap / (optimum + epsilon)
-  double seconds = 0;           ///< time of the enumeration
+  bool same_ring = false;  ///< same member set
+  double normal_dot = 0;   ///< |<optimum normal, heuristic normal>|
+  double abs_gap = 0;      ///< heuristic - optimum (both found; else 0)
+  double rel_gap = 0;      ///< abs_gap / (optimum + epsilon)
+  double seconds = 0;      ///< time of the enumeration
 };
 
 struct GapResult {
@@ -134,8 +134,8 @@ GapResult run_gap_comparison(const GapParams& params, const RunControl& control 
 /// Statistics of the gaps over the cases where both the optimum and the heuristic were found.
 struct GapSummary {
   std::size_t cases = 0, compared = 0;
-  std::size_t within_2_percent = 0;   ///< rel_gap <= 0.02
-  std::size_t heuristic_below = 0;    ///< heuristic < optimum - 1e-9 (the enumeration missed a ring)
+  std::size_t within_2_percent = 0;  ///< rel_gap <= 0.02
+  std::size_t heuristic_below = 0;   ///< heuristic < optimum - 1e-9 (the enumeration missed a ring)
   std::size_t same_ring = 0;
   double mean_rel = 0, sd_rel = 0, max_rel = 0, var_rel = 0;
   double mean_abs = 0, max_abs = 0;

@@ -20,14 +20,14 @@ namespace onering {
 
 /// A soup's non-degenerate faces with derived geometry, struct-of-arrays.
 struct ReferenceSurface {
-  std::vector<Eigen::Vector3d> positions;             ///< V vertex positions
-  std::vector<std::array<std::uint32_t, 3>> faces;    ///< F triangles, indices into positions
-  std::vector<Eigen::Vector3d> face_normals;          ///< F unit normals, (b - a) x (c - a) direction
-  std::vector<double> face_areas;                     ///< F areas, > 0
+  std::vector<Eigen::Vector3d> positions;           ///< V vertex positions
+  std::vector<std::array<std::uint32_t, 3>> faces;  ///< F triangles, indices into positions
+  std::vector<Eigen::Vector3d> face_normals;        ///< F unit normals, (b - a) x (c - a) direction
+  std::vector<double> face_areas;                   ///< F areas, > 0
   /// V area-weighted vertex normals: sum over incident faces of area * face normal, normalised.
   /// The zero vector for a vertex that no face references, or whose incident faces cancel.
   std::vector<Eigen::Vector3d> vertex_normals;
-  std::size_t degenerate_faces_dropped = 0;           ///< triangles dropped as degenerate
+  std::size_t degenerate_faces_dropped = 0;  ///< triangles dropped as degenerate
 
   [[nodiscard]] std::size_t vertex_count() const { return positions.size(); }
   [[nodiscard]] std::size_t face_count() const { return faces.size(); }

@@ -99,7 +99,7 @@ struct PatchParams {
 };
 
 struct Patch {
-  Eigen::Vector3d d = Eigen::Vector3d::Zero();       ///< the point analysed (= points[centre_index])
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();        ///< the point analysed (= points[centre_index])
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< its true unit normal
   /// Its PatchParams::neighbours nearest other samples (3-D distance of the final, noisy points),
   /// nearest first, ties broken by index. neighbour_indices[j] is the index of neighbours[j] in points.

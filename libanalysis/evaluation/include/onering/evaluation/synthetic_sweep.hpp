@@ -67,14 +67,14 @@ struct SweepParams {
   /// sampled. The paper: 0 to 1 in steps of 0.1.
   std::vector<double> tangential_levels = noise_levels(10);
   std::vector<double> normal_levels = noise_levels(10);
-  int repeats = 1;             ///< independent samples per (shape, pattern, position, noise pair), >= 1
-  std::uint64_t seed = 1;      ///< the sweep's seed; each sample's is derived from it
-  double curvature = 1.0;      ///< synthetic::PatchParams::curvature
-  int neighbours = 24;         ///< |Q| (the paper: 24, a 5 x 5 grid)
-  int contour_samples = 10;    ///< the contour pattern: contour_count lines of contour_samples
+  int repeats = 1;           ///< independent samples per (shape, pattern, position, noise pair), >= 1
+  std::uint64_t seed = 1;    ///< the sweep's seed; each sample's is derived from it
+  double curvature = 1.0;    ///< synthetic::PatchParams::curvature
+  int neighbours = 24;       ///< |Q| (the paper: 24, a 5 x 5 grid)
+  int contour_samples = 10;  ///< the contour pattern: contour_count lines of contour_samples
   int contour_count = 3;
   AnalysisParams analysis = sweep_analysis_params();  ///< ours
-  bool measure_stages = true;  ///< fill SweepSample::stages (costs a few percent of our time)
+  bool measure_stages = true;                         ///< fill SweepSample::stages (costs a few percent of our time)
 
   /// \throws ParameterError naming the first field outside its range.
   void validate() const;
@@ -89,12 +89,12 @@ struct SweepSample {
   bool boundary = false;
   double tangential = 0, normal = 0;  ///< noise levels
   int repeat = 0;
-  std::uint64_t seed = 0;  ///< the sample's PatchParams::seed and our point seed
-  std::size_t points = 0;  ///< size of the whole sample (d included)
+  std::uint64_t seed = 0;                      ///< the sample's PatchParams::seed and our point seed
+  std::size_t points = 0;                      ///< size of the whole sample (d included)
   std::array<double, kMethodCount> dot{};      ///< |<found, true>| per Method
   std::array<double, kMethodCount> seconds{};  ///< wall time of each method's call
-  ShapeClass truth = ShapeClass::Flat;  ///< synthetic::expected_class(shape), for boundary samples too
-  ShapeClass found = ShapeClass::Flat;  ///< our class
+  ShapeClass truth = ShapeClass::Flat;         ///< synthetic::expected_class(shape), for boundary samples too
+  ShapeClass found = ShapeClass::Flat;         ///< our class
   PointStatus status = PointStatus::Ok;
   int ring_size = 0;      ///< our one-ring's size
   double confidence = 0;  ///< ours
@@ -139,9 +139,9 @@ std::vector<CurvePoint> figure_curves(const SweepResult& sweep);
 struct SampleFilter {
   std::vector<synthetic::Shape> shapes;
   std::vector<synthetic::Pattern> patterns;
-  int boundary = -1;                 ///< -1 either, 0 interior, 1 boundary
-  double max_tangential = 1e300;     ///< samples with tangential noise <= this
-  double max_normal = 1e300;         ///< ... and normal noise <= this
+  int boundary = -1;              ///< -1 either, 0 interior, 1 boundary
+  double max_tangential = 1e300;  ///< samples with tangential noise <= this
+  double max_normal = 1e300;      ///< ... and normal noise <= this
   [[nodiscard]] bool accepts(const SweepSample& s) const;
 };
 

@@ -76,10 +76,10 @@ void write_ply(const std::filesystem::path& file, const std::vector<PlyElementOu
 
 /// The vertex element and one index-list element of a PLY file, read back.
 struct PlyPointsAndLists {
-  PointSet points;                      ///< x y z, and nx ny nz when the file has them
-  std::vector<std::uint32_t> offsets;   ///< one entry per list row plus one (CSR)
-  std::vector<std::uint32_t> indices;   ///< checked to be < points.size()
-  std::string format;                   ///< "ply-ascii", "ply-binary-le", "ply-binary-be"
+  PointSet points;                     ///< x y z, and nx ny nz when the file has them
+  std::vector<std::uint32_t> offsets;  ///< one entry per list row plus one (CSR)
+  std::vector<std::uint32_t> indices;  ///< checked to be < points.size()
+  std::string format;                  ///< "ply-ascii", "ply-binary-le", "ply-binary-be"
   [[nodiscard]] std::size_t lists() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };
 

@@ -13,8 +13,8 @@
 
 #include "onering/core/point_set.hpp"
 
-#include <array>
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -52,7 +52,7 @@ struct ScalarColumn {
 /// What to write per point. Only `positions` is required; empty vectors are left out.
 struct PointTable {
   const std::vector<Eigen::Vector3d>* positions = nullptr;  ///< N positions
-  Precision precision = Precision::Float64;                ///< "float" or "double" for x y z
+  Precision precision = Precision::Float64;                 ///< "float" or "double" for x y z
   const std::vector<Eigen::Vector3d>* normals = nullptr;    ///< N normals (written as float), or null
   std::vector<std::array<std::uint8_t, 3>> colours;         ///< N colours, or empty
   std::vector<ScalarColumn> scalars;                        ///< each N values
