@@ -36,6 +36,7 @@ if(ONERING_SANITIZE)
 endif()
 
 include(GNUInstallDirs)  # before the libraries: their install rules use it
+include(cmake/OneringLibrary.cmake)
 add_subdirectory(libanalysis)
 add_subdirectory(apps)
 

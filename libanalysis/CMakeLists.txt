@@ -2,7 +2,7 @@
 add_subdirectory(core)
 
 # onering::analysis — the method of sections 3-6: per-point normals, one-rings, shape classes.
-add_library(onering_analysis
+onering_add_library(onering_analysis analysis
   src/params.cpp
   src/point_analysis.cpp
   src/neighbourhood.cpp
@@ -25,16 +25,6 @@ add_library(onering_analysis
   src/analyze.cpp
   src/io/analysis_io.cpp
 )
-add_library(onering::analysis ALIAS onering_analysis)
-set_target_properties(onering_analysis PROPERTIES EXPORT_NAME analysis OUTPUT_NAME onering_analysis
-                      POSITION_INDEPENDENT_CODE ON)
-target_include_directories(onering_analysis PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(onering_analysis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(onering_analysis
-  PUBLIC onering::core
-  PRIVATE $<BUILD_INTERFACE:onering_warnings>)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+target_link_libraries(onering_analysis PUBLIC onering::core)
 
 add_subdirectory(evaluation)

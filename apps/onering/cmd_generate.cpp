@@ -12,20 +12,13 @@
 namespace onering::cli {
 
 int run_generate(const GenerateOptions& o) {
-  synthetic::PatchParams pp;
   const auto shape = synthetic::parse_shape(o.shape);
   const auto pattern = synthetic::parse_pattern(o.pattern);
   if (!shape) throw ParameterError("unknown shape '" + o.shape + "' (flat, cylinder, sphere, saddle, edge, corner)");
   if (!pattern) throw ParameterError("unknown pattern '" + o.pattern + "' (grid, hex, contours, even, random)");
-  pp.shape = *shape;
-  pp.pattern = *pattern;
-  pp.curvature = o.curvature;
-  pp.tangential_noise = o.tangential_noise;
-  pp.normal_noise = o.normal_noise;
-  pp.boundary = o.boundary;
-  pp.neighbours = o.neighbours;
+  synthetic::PatchParams pp = synthetic::sample_params(*shape, *pattern, o.curvature, o.tangential_noise,
+                                                       o.normal_noise, o.neighbours, o.seed, o.boundary);
   pp.spacing = o.spacing;
-  pp.seed = o.seed;
   const synthetic::Patch patch = synthetic::make_patch(pp);
 
   const std::size_t n = patch.points.size();

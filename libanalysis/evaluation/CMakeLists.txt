@@ -1,6 +1,6 @@
 # onering::evaluation — the paper's section 7: synthetic shapes, the fitting baselines, sweeps,
 # the exhaustive search, mesh cases and metrics. The CLI and the tests link it; the method never does.
-add_library(onering_evaluation
+onering_add_library(onering_evaluation evaluation
   src/synthetic.cpp
   src/synthetic_patterns.cpp
   src/baselines.cpp
@@ -12,14 +12,4 @@ add_library(onering_evaluation
   src/normal_metrics.cpp
   src/estimators.cpp
 )
-add_library(onering::evaluation ALIAS onering_evaluation)
-set_target_properties(onering_evaluation PROPERTIES EXPORT_NAME evaluation OUTPUT_NAME onering_evaluation
-                      POSITION_INDEPENDENT_CODE ON)
-target_include_directories(onering_evaluation PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(onering_evaluation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(onering_evaluation
-  PUBLIC onering::analysis
-  PRIVATE $<BUILD_INTERFACE:onering_warnings>)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+target_link_libraries(onering_evaluation PUBLIC onering::analysis)

@@ -211,15 +211,8 @@ GapResult run_gap_comparison(const GapParams& params, const RunControl& control)
       out.cases.size(), control,
       [&](std::size_t i, int) {
         GapCase& c = out.cases[i];
-        synthetic::PatchParams pp;
-        pp.shape = c.shape;
-        pp.pattern = c.pattern;
-        pp.curvature = params.curvature;
-        pp.tangential_noise = c.tangential;
-        pp.normal_noise = c.normal;
-        pp.neighbours = params.k;
-        pp.seed = c.seed;
-        const synthetic::Patch patch = synthetic::make_patch(pp);
+        const synthetic::Patch patch = synthetic::make_patch(
+            synthetic::sample_params(c.shape, c.pattern, params.curvature, c.tangential, c.normal, params.k, c.seed));
 
         const auto c0 = Clock::now();
         const ExhaustiveResult ex = exhaustive_ring_search(patch.d, patch.neighbours, ap, params.search);

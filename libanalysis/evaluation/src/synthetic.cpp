@@ -209,6 +209,20 @@ SurfacePoint surface_point(Shape shape, double curvature, double half_width, con
   return {{u, v, 0}, up, ShapeClass::Flat};
 }
 
+PatchParams sample_params(Shape shape, Pattern pattern, double curvature, double tangential_noise, double normal_noise,
+                          int neighbours, std::uint64_t seed, bool boundary) {
+  PatchParams p;
+  p.shape = shape;
+  p.pattern = pattern;
+  p.curvature = curvature;
+  p.tangential_noise = tangential_noise;
+  p.normal_noise = normal_noise;
+  p.boundary = boundary;
+  p.neighbours = neighbours;
+  p.seed = seed;
+  return p;
+}
+
 Patch make_patch(const PatchParams& p) {
   const double c = p.curvature, h = p.spacing;
   check(std::isfinite(h) && h > 0, "spacing = " + num(h) + " must be > 0");

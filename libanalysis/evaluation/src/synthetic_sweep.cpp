@@ -121,17 +121,10 @@ SweepResult run_synthetic_sweep(const SweepParams& params, const RunControl& con
       out.samples.size(), control,
       [&](std::size_t i, int) {
         SweepSample& x = out.samples[i];
-        synthetic::PatchParams pp;
-        pp.shape = x.shape;
-        pp.pattern = x.pattern;
-        pp.boundary = x.boundary;
-        pp.curvature = params.curvature;
-        pp.tangential_noise = x.tangential;
-        pp.normal_noise = x.normal;
-        pp.neighbours = params.neighbours;
+        synthetic::PatchParams pp = synthetic::sample_params(x.shape, x.pattern, params.curvature, x.tangential,
+                                                             x.normal, params.neighbours, x.seed, x.boundary);
         pp.contour_samples = params.contour_samples;
         pp.contour_count = params.contour_count;
-        pp.seed = x.seed;
         const synthetic::Patch patch = synthetic::make_patch(pp);
         x.points = patch.points.size();
 

@@ -14,22 +14,12 @@ namespace onering::io {
 
 namespace {
 
-[[noreturn]] void bad_argument(const std::string& file, const std::string& what) {
-  throw ParameterError(file + ": " + what);
-}
-
-void check_count(const std::string& file, const std::string& what, std::size_t got, std::size_t n) {
-  if (got != n)
-    bad_argument(file,
-                 what + " has " + std::to_string(got) + " entries, expected " + std::to_string(n) + " (one per point)");
-}
-
 /// Offsets well-formed (N + 1 entries, from 0, non-decreasing, ending at indices.size()).
 void check_rings(const std::string& file, const OneRings& rings, std::size_t n) {
-  check_count(file, "one-rings", rings.size(), n);
+  require_rows(file, "one-rings", rings.size(), n);
   if (rings.offsets.front() != 0 || rings.offsets.back() != rings.indices.size() ||
       !std::is_sorted(rings.offsets.begin(), rings.offsets.end()))
-    bad_argument(file, "one-rings: offsets are not a valid CSR index");
+    writer_argument_error(file, "one-rings: offsets are not a valid CSR index");
 }
 
 }  // namespace
@@ -38,12 +28,12 @@ void write_analysis_ply(const std::filesystem::path& file, const PointSet& point
                         const WriteOptions& options) {
   const std::string name = file.string();
   const std::size_t n = points.size();
-  check_count(name, "analysis normals", analysis.normals.size(), n);
-  check_count(name, "analysis shape", analysis.shape.size(), n);
-  check_count(name, "analysis feature_size", analysis.feature_size.size(), n);
-  check_count(name, "analysis confidence", analysis.confidence.size(), n);
-  check_count(name, "analysis noise_score", analysis.noise_score.size(), n);
-  check_count(name, "analysis ring_score", analysis.ring_score.size(), n);
+  require_rows(name, "analysis normals", analysis.normals.size(), n);
+  require_rows(name, "analysis shape", analysis.shape.size(), n);
+  require_rows(name, "analysis feature_size", analysis.feature_size.size(), n);
+  require_rows(name, "analysis confidence", analysis.confidence.size(), n);
+  require_rows(name, "analysis noise_score", analysis.noise_score.size(), n);
+  require_rows(name, "analysis ring_score", analysis.ring_score.size(), n);
   check_rings(name, analysis.rings, n);
 
   std::vector<std::array<std::uint8_t, 3>> colours(n);
@@ -67,15 +57,15 @@ void write_rings_ply(const std::filesystem::path& file, const PointSet& points, 
                      const WriteOptions& options) {
   const std::string name = file.string();
   const std::size_t n = points.size();
-  check_count(name, "analysis normals", analysis.normals.size(), n);
+  require_rows(name, "analysis normals", analysis.normals.size(), n);
   check_rings(name, analysis.rings, n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto ring = analysis.rings.ring(i);
     if (ring.size() > 255)
-      bad_argument(name, "ring " + std::to_string(i) + " has " + std::to_string(ring.size()) +
+      writer_argument_error(name, "ring " + std::to_string(i) + " has " + std::to_string(ring.size()) +
                              " entries; the rings file stores at most 255 (uchar count)");
     for (const std::uint32_t j : ring)
-      if (j >= n) bad_argument(name, "ring " + std::to_string(i) + ": index " + std::to_string(j) + " out of range");
+      if (j >= n) writer_argument_error(name, "ring " + std::to_string(i) + ": index " + std::to_string(j) + " out of range");
   }
   PlyElementOut vertex{"vertex", n, {}, {}};
   add_position_columns(vertex, points.positions, points.precision);

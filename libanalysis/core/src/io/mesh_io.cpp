@@ -260,19 +260,15 @@ TriangleSoup read_mesh(const std::filesystem::path& file) {
 
 namespace {
 
-[[noreturn]] void bad_argument(const std::string& file, const std::string& what) {
-  throw ParameterError(file + ": " + what);
-}
-
 void check_soup(const std::string& name, const TriangleSoup& soup, const MeshWriteOptions& o) {
   const std::size_t n = soup.positions.size();
   for (std::size_t f = 0; f < soup.faces.size(); ++f)
     for (const std::uint32_t v : soup.faces[f])
       if (v >= n)
-        bad_argument(name, "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " out of range (" +
+        writer_argument_error(name, "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " out of range (" +
                                std::to_string(n) + " vertices)");
   if (o.vertex_normals != nullptr && o.vertex_normals->size() != n)
-    bad_argument(name, "vertex normals have " + std::to_string(o.vertex_normals->size()) + " entries, expected " +
+    writer_argument_error(name, "vertex normals have " + std::to_string(o.vertex_normals->size()) + " entries, expected " +
                            std::to_string(n));
 }
 
@@ -405,7 +401,7 @@ void write_mesh(const std::filesystem::path& file, const TriangleSoup& soup, con
   check_soup(name, soup, options);
   if (soup.positions.size() > std::numeric_limits<std::uint32_t>::max() ||
       soup.faces.size() > std::numeric_limits<std::uint32_t>::max())
-    bad_argument(name, "more than 2^32 - 1 vertices or faces");
+    writer_argument_error(name, "more than 2^32 - 1 vertices or faces");
   if (ext == ".ply") {
     PlyElementOut vertex{"vertex", soup.positions.size(), {}, {}};
     add_position_columns(vertex, soup.positions, soup.precision);

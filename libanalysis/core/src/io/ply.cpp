@@ -257,49 +257,31 @@ T load(const char* p) {
   }
 }
 
-template <bool Swap>
-double decode(const char* p, PlyType t) {
+// One value of type t at p, as R: double for scalar properties, std::int64_t for list counts and
+// indices (the header parser only lets integer types reach those).
+template <class R, bool Swap>
+R decode(const char* p, PlyType t) {
   switch (t) {
     case PlyType::Int8:
-      return load<std::int8_t, Swap>(p);
+      return static_cast<R>(load<std::int8_t, Swap>(p));
     case PlyType::UInt8:
-      return load<std::uint8_t, Swap>(p);
+      return static_cast<R>(load<std::uint8_t, Swap>(p));
     case PlyType::Int16:
-      return load<std::int16_t, Swap>(p);
+      return static_cast<R>(load<std::int16_t, Swap>(p));
     case PlyType::UInt16:
-      return load<std::uint16_t, Swap>(p);
+      return static_cast<R>(load<std::uint16_t, Swap>(p));
     case PlyType::Int32:
-      return load<std::int32_t, Swap>(p);
+      return static_cast<R>(load<std::int32_t, Swap>(p));
     case PlyType::UInt32:
-      return load<std::uint32_t, Swap>(p);
+      return static_cast<R>(load<std::uint32_t, Swap>(p));
     case PlyType::Float32:
-      return load<float, Swap>(p);
+      if constexpr (std::is_floating_point_v<R>) return static_cast<R>(load<float, Swap>(p));
+      break;
     case PlyType::Float64:
-      return load<double, Swap>(p);
+      if constexpr (std::is_floating_point_v<R>) return static_cast<R>(load<double, Swap>(p));
+      break;
   }
-  return 0.0;
-}
-
-template <bool Swap>
-std::int64_t decode_int(const char* p, PlyType t) {
-  switch (t) {
-    case PlyType::Int8:
-      return load<std::int8_t, Swap>(p);
-    case PlyType::UInt8:
-      return load<std::uint8_t, Swap>(p);
-    case PlyType::Int16:
-      return load<std::int16_t, Swap>(p);
-    case PlyType::UInt16:
-      return load<std::uint16_t, Swap>(p);
-    case PlyType::Int32:
-      return load<std::int32_t, Swap>(p);
-    case PlyType::UInt32:
-      return load<std::uint32_t, Swap>(p);
-    case PlyType::Float32:
-    case PlyType::Float64:
-      break;  // the header parser only lets integer types reach this
-  }
-  return 0;
+  return R{0};
 }
 
 constexpr std::size_t kMaxSlots = 8;
@@ -406,7 +388,7 @@ class PlyDataReader {
         for (std::uint64_t r = 0; r < e.count; ++r) {
           const char* rp = base + r * row;
           for (std::size_t f = 0; f < n_fields; ++f)
-            values[static_cast<std::size_t>(fields[f].slot)] = decode<Swap>(rp + fields[f].offset, fields[f].type);
+            values[static_cast<std::size_t>(fields[f].slot)] = decode<double, Swap>(rp + fields[f].offset, fields[f].type);
           on_row(r, values, std::span<const std::int64_t>{}, std::size_t{0});
         }
       }
@@ -422,20 +404,20 @@ class PlyDataReader {
           const std::size_t sz = type_size(prop.type);
           if (data_.size() - pos_ < sz) truncated(e, r, start, "");
           if (p < slots.size() && slots[p] >= 0)
-            values[static_cast<std::size_t>(slots[p])] = decode<Swap>(data_.data() + pos_, prop.type);
+            values[static_cast<std::size_t>(slots[p])] = decode<double, Swap>(data_.data() + pos_, prop.type);
           pos_ += sz;
           continue;
         }
         const std::size_t csz = type_size(prop.count_type);
         if (data_.size() - pos_ < csz) truncated(e, r, start, "");
-        const std::int64_t n = decode_int<Swap>(data_.data() + pos_, prop.count_type);
+        const std::int64_t n = decode<std::int64_t, Swap>(data_.data() + pos_, prop.count_type);
         pos_ += csz;
         if (n < 0) fail(file_, where(e, r, 0) + ": negative list count " + std::to_string(n) + " for " + prop.name);
         const std::size_t isz = type_size(prop.type);
         if (static_cast<std::uint64_t>(n) > (data_.size() - pos_) / isz) truncated(e, r, start, "");
         if (static_cast<int>(p) == list_property) {
           for (std::int64_t i = 0; i < n; ++i)
-            list_.push_back(decode_int<Swap>(data_.data() + pos_ + static_cast<std::size_t>(i) * isz, prop.type));
+            list_.push_back(decode<std::int64_t, Swap>(data_.data() + pos_ + static_cast<std::size_t>(i) * isz, prop.type));
         }
         pos_ += static_cast<std::size_t>(n) * isz;
       }

@@ -260,44 +260,40 @@ ReadResult read_points(const std::filesystem::path& file, const ReadOptions& opt
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-namespace {
-
-[[noreturn]] void bad_argument(const std::string& file, const std::string& what) {
+void writer_argument_error(const std::string& file, const std::string& what) {
   throw ParameterError(file + ": " + what);
 }
 
-void check_count(const std::string& file, const std::string& what, std::size_t got, std::size_t n) {
+void require_rows(const std::string& file, const std::string& what, std::size_t got, std::size_t n) {
   if (got != n)
-    bad_argument(file,
-                 what + " has " + std::to_string(got) + " entries, expected " + std::to_string(n) + " (one per point)");
+    writer_argument_error(
+        file, what + " has " + std::to_string(got) + " entries, expected " + std::to_string(n) + " (one per point)");
 }
-
-}  // namespace
 
 void write_point_ply(const std::filesystem::path& file, const PointTable& table, const WriteOptions& options) {
   const std::string name = file.string();
-  if (table.positions == nullptr) bad_argument(name, "PointTable::positions is null");
+  if (table.positions == nullptr) writer_argument_error(name, "PointTable::positions is null");
   const std::size_t n = table.positions->size();
   PlyElementOut vertex{"vertex", n, {}, {}};
   add_position_columns(vertex, *table.positions, table.precision);
   if (table.normals != nullptr) {
-    check_count(name, "normals", table.normals->size(), n);
+    require_rows(name, "normals", table.normals->size(), n);
     add_normal_columns(vertex, *table.normals);
   }
   if (!table.colours.empty()) {
-    check_count(name, "colours", table.colours.size(), n);
+    require_rows(name, "colours", table.colours.size(), n);
     add_colour_columns(vertex, table.colours);
   }
   for (const ScalarColumn& s : table.scalars) {
     const bool printable =
         !s.name.empty() && std::all_of(s.name.begin(), s.name.end(), [](char c) { return c > ' ' && c < 0x7f; });
     if (!printable)
-      bad_argument(name, "scalar column name '" + detail::quote_token(s.name) +
+      writer_argument_error(name, "scalar column name '" + detail::quote_token(s.name) +
                              "' is not a PLY property name (empty, blank or non-ASCII)");
     const bool taken =
         std::any_of(vertex.columns.begin(), vertex.columns.end(), [&](const PlyColumn& c) { return c.name == s.name; });
-    if (taken) bad_argument(name, "scalar column name '" + s.name + "' is used twice");
-    check_count(name, "scalar column '" + s.name + "'", s.values.size(), n);
+    if (taken) writer_argument_error(name, "scalar column name '" + s.name + "' is used twice");
+    require_rows(name, "scalar column '" + s.name + "'", s.values.size(), n);
     const PlyType t = s.type == ScalarColumn::Type::Int32     ? PlyType::Int32
                       : s.type == ScalarColumn::Type::Float32 ? PlyType::Float32
                                                               : PlyType::Float64;
@@ -308,7 +304,7 @@ void write_point_ply(const std::filesystem::path& file, const PointTable& table,
 
 void write_normals_ply(const std::filesystem::path& file, const PointSet& points,
                        const std::vector<Eigen::Vector3d>& normals, const WriteOptions& options) {
-  check_count(file.string(), "normals", normals.size(), points.size());
+  require_rows(file.string(), "normals", normals.size(), points.size());
   PlyElementOut vertex{"vertex", points.size(), {}, {}};
   add_position_columns(vertex, points.positions, points.precision);
   add_normal_columns(vertex, normals);

@@ -98,6 +98,11 @@ struct PatchParams {
   std::uint64_t seed = 1;
 };
 
+/// One sample of the test suite: shape, pattern, curvature, the two noise levels, |Q|, the seed
+/// and the position of d; every other field at its default.
+PatchParams sample_params(Shape shape, Pattern pattern, double curvature, double tangential_noise, double normal_noise,
+                          int neighbours, std::uint64_t seed, bool boundary = false);
+
 struct Patch {
   Eigen::Vector3d d = Eigen::Vector3d::Zero();        ///< the point analysed (= points[centre_index])
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< its true unit normal

@@ -62,6 +62,12 @@ struct PlyElementOut {
   PlyIndexList list;
 };
 
+/// A writer's argument error (arrays of the wrong length, bad names): throws ParameterError
+/// "FILE: WHAT". Writers check before they open the file.
+[[noreturn]] void writer_argument_error(const std::string& file, const std::string& what);
+/// writer_argument_error "FILE: WHAT has G entries, expected N (one per point)" unless got == n.
+void require_rows(const std::string& file, const std::string& what, std::size_t got, std::size_t n);
+
 /// The x y z columns ("float" or "double" by `precision`) and the nx ny nz columns (float).
 void add_position_columns(PlyElementOut& e, const std::vector<Eigen::Vector3d>& p, Precision precision);
 void add_normal_columns(PlyElementOut& e, const std::vector<Eigen::Vector3d>& n);
