@@ -9,30 +9,34 @@ target_include_directories(onering_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(onering_test_support PUBLIC onering::evaluation GTest::gtest PRIVATE onering_warnings)
 
 add_executable(onering_tests
-  analysis/test_point_set.cpp
-  analysis/test_knn_index.cpp
-  analysis/test_point_io.cpp
-  analysis/test_baselines.cpp
-  analysis/test_synthetic.cpp
+  # core: point set, kNN, point and mesh I/O, the mesh type
+  core/test_point_set.cpp
+  core/test_knn_index.cpp
+  core/test_point_io.cpp
+  core/test_mesh_io.cpp
+  core/test_mesh.cpp
+  # analysis: the method
   analysis/test_one_ring.cpp
   analysis/test_ring_score.cpp
   analysis/test_shape_models.cpp
   analysis/test_analyze.cpp
-  analysis/test_synthetic_sweep.cpp
-  analysis/test_mesh_io.cpp
-  analysis/test_mesh_cases.cpp
-  analysis/test_normal_metrics.cpp
-  analysis/test_bench_claims.cpp
   analysis/test_features.cpp
+  # evaluation: synthetic suite, baselines, sweeps, mesh cases, metrics, the real-data claim
+  evaluation/test_baselines.cpp
+  evaluation/test_synthetic.cpp
+  evaluation/test_synthetic_sweep.cpp
+  evaluation/test_mesh_cases.cpp
+  evaluation/test_normal_metrics.cpp
+  evaluation/test_bench_claims.cpp
 )
 target_link_libraries(onering_tests PRIVATE onering_test_support onering::evaluation GTest::gtest_main
                       OpenMP::OpenMP_CXX onering_warnings)
 # Unit tests of internals (RingScorer, the method's stages) include the libraries' src/ headers.
 target_include_directories(onering_tests PRIVATE ${PROJECT_SOURCE_DIR}/libanalysis/src)
 gtest_discover_tests(onering_tests DISCOVERY_TIMEOUT 60)
-target_compile_definitions(onering_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")  # test_bench_claims.cpp
+target_compile_definitions(onering_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")  # evaluation/test_bench_claims.cpp
 
-# Open3D interop test (test_point_io.cpp): compiled only when Debian's python3 can import open3d.
+# Open3D interop test (core/test_point_io.cpp): compiled only when Debian's python3 can import open3d.
 execute_process(COMMAND /usr/bin/python3 -c "import open3d" RESULT_VARIABLE onering_open3d_result
                 OUTPUT_QUIET ERROR_QUIET)
 if(onering_open3d_result EQUAL 0)
@@ -54,3 +58,9 @@ target_compile_definitions(onering_cli_tests PRIVATE ONERING_CLI="$<TARGET_FILE:
 target_link_libraries(onering_cli_tests PRIVATE onering_test_support GTest::gtest_main onering_warnings)
 add_dependencies(onering_cli_tests onering)
 gtest_discover_tests(onering_cli_tests DISCOVERY_TIMEOUT 60)
+
+# find_package(onering COMPONENTS ...) from a separate project, against an installed copy.
+add_test(NAME Package.FindPackageFromASeparateProject
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/data/kitten.xyz)
+set_tests_properties(Package.FindPackageFromASeparateProject PROPERTIES TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "5210 points, mean confidence")
