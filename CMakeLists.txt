@@ -9,6 +9,7 @@ endif()
 option(ONERING_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ONERING_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ONERING_WERROR "Treat warnings as errors" OFF)
+option(ONERING_WITH_CGAL "Build the volumetric repair (CGAL 3D alpha wrapping, GPL-3+) and `onering repair`" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,11 @@ find_package(nanoflann 1.4 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(Qhull 8.0 REQUIRED)     # Qhull 2020.2 reports its library version, 8.0.2
+find_package(Spectra 1.0 REQUIRED)
+if(ONERING_WITH_CGAL)
+  find_package(CGAL REQUIRED)
+endif()
 
 # Warnings for our own targets only (third-party headers are included as SYSTEM by their imported targets).
 add_library(onering_warnings INTERFACE)
@@ -38,6 +44,7 @@ endif()
 include(GNUInstallDirs)  # before the libraries: their install rules use it
 include(cmake/OneringLibrary.cmake)
 add_subdirectory(libanalysis)
+add_subdirectory(libreconstruct)
 add_subdirectory(apps)
 
 if(ONERING_BUILD_TESTS)
@@ -47,7 +54,7 @@ endif()
 
 # Install + package config, so that another project can find_package(onering COMPONENTS ...).
 include(CMakePackageConfigHelpers)
-install(TARGETS onering_core onering_analysis onering_evaluation onering_warnings EXPORT oneringTargets
+install(TARGETS onering_core onering_analysis onering_evaluation onering_reconstruct onering_warnings EXPORT oneringTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,6 +4,7 @@ add_executable(onering
   onering/main.cpp
   onering/progress.cpp
   onering/cmd_common.cpp
+  onering/analysis_input.cpp
   onering/cmd_analyze.cpp
   onering/cmd_normals.cpp
   onering/cmd_info.cpp
@@ -17,4 +18,4 @@ add_executable(onering
 )
 target_compile_definitions(onering PRIVATE ONERING_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(onering PRIVATE ONERING_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")  # plot_synthetic.py
-target_link_libraries(onering PRIVATE onering::analysis onering::evaluation CLI11::CLI11 OpenMP::OpenMP_CXX onering_warnings)
+target_link_libraries(onering PRIVATE onering::analysis onering::evaluation onering::reconstruct CLI11::CLI11 OpenMP::OpenMP_CXX onering_warnings)

@@ -8,7 +8,8 @@ set -euo pipefail
 
 packages=(g++ cmake ninja-build pkg-config
   libopenmesh-dev libeigen3-dev libnanoflann-dev libqhull-dev libspectra-dev
-  libgtest-dev libgmock-dev libcli11-dev)
+  libgtest-dev libgmock-dev libcli11-dev
+  libcgal-dev libgmp-dev libmpfr-dev)
 if [[ "${1:-}" == "--with-tools" ]]; then
   packages+=(python3 python3-numpy python3-matplotlib python3-open3d)
 fi

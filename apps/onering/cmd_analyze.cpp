@@ -1,58 +1,48 @@
-// onering analyze IN -o OUT.ply [--rings RINGS.ply]: the full analysis of sections 3-6.
+// onering analyze IN -o OUT.ply [--rings RINGS.ply] [--orient]: the full analysis of sections 3-6.
 
+#include "analysis_input.hpp"
 #include "cmd_common.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
-#include "onering/analysis/analyze.hpp"
 #include "onering/analysis/io/analysis_io.hpp"
 
-#include <array>
 #include <cstdio>
 
 namespace onering::cli {
 
 int run_analyze(const AnalyzeOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const io::ReadResult in = read_input(o.input, o.drop_invalid, o.common.quiet);
-  PointAnalysis result;
-  {
-    Progress progress("analyze", o.common.quiet);
-    result =
-        with_file_context(o.input, [&] { return analyze(in.points, o.params, progress.control(o.common.threads)); });
-  }
+  AnalysedInput in = read_and_analyse(o.in, "analyze");
+  if (o.orient) orient_input(in, o.in.common);
   io::WriteOptions wo;
   wo.ascii = o.ascii;
-  io::write_analysis_ply(o.output, in.points, result, wo);
-  if (!o.rings.empty()) io::write_rings_ply(o.rings, in.points, result, wo);
-  if (o.common.quiet) return kOk;
+  std::vector<io::PlyColumn> extra;
+  if (in.orientation)
+    extra.push_back(io::PlyColumn::of_bytes("oriented", io::PlyType::UInt8, in.orientation->confident.data(), 1));
+  io::write_analysis_ply(o.output, in.read.points, in.analysis, wo, extra);
+  if (!o.rings.empty()) io::write_rings_ply(o.rings, in.read.points, in.analysis, wo);
+  if (o.in.common.quiet) return kOk;
 
-  const std::size_t n = result.size();
-  std::array<std::size_t, kShapeClassCount> per_class{};
-  std::array<std::size_t, 3> per_status{};
-  double confidence = 0, ring = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    ++per_class[static_cast<std::size_t>(result.shape[i])];
-    ++per_status[static_cast<std::size_t>(result.status[i])];
-    confidence += result.confidence[i];
-    ring += static_cast<double>(result.rings.ring(i).size());
-  }
+  const std::size_t n = in.analysis.size();
   const double secs = seconds_since(start);
   std::printf("wrote %zu points to %s (%s PLY)\n", n, o.output.string().c_str(), o.ascii ? "ascii" : "binary");
   if (!o.rings.empty()) std::printf("wrote their one-rings to %s\n", o.rings.string().c_str());
-  std::printf("shapes:");
-  for (int c = 0; c < kShapeClassCount; ++c)
-    if (per_class[static_cast<std::size_t>(c)] > 0)
-      std::printf(" %s %.1f%%", std::string(shape_name(static_cast<ShapeClass>(c))).c_str(),
-                  100.0 * static_cast<double>(per_class[static_cast<std::size_t>(c)]) / static_cast<double>(n));
-  std::printf("\nmean confidence %.3f, mean one-ring size %.2f", n ? confidence / static_cast<double>(n) : 0.0,
-              n ? ring / static_cast<double>(n) : 0.0);
-  if (per_status[1] > 0) std::printf(", %zu points without a valid one-ring", per_status[1]);
-  if (per_status[2] > 0) std::printf(", %zu degenerate neighbourhoods", per_status[2]);
-  if (result.duplicates_merged > 0) std::printf(", %zu exact duplicates merged", result.duplicates_merged);
-  std::printf("\n%.2f s (%s points/s, including reading and writing)\n", secs,
+  print_analysis_summary(in.analysis);
+  if (in.orientation) print_orientation_summary(*in.orientation);
+  std::printf("%.2f s (%s points/s, including reading and writing)\n", secs,
               rate_text(static_cast<double>(n) / secs).c_str());
   return kOk;
+}
+
+int run_orient(const OrientOptions& o) {
+  AnalyzeOptions a;
+  a.in = o.in;
+  a.output = o.output;
+  a.rings = o.rings;
+  a.ascii = o.ascii;
+  a.orient = true;
+  return run_analyze(a);
 }
 
 }  // namespace onering::cli

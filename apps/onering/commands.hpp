@@ -23,24 +23,37 @@ struct CommonOptions {
   bool quiet = false;  ///< no progress, no summary
 };
 
-struct AnalyzeOptions {
+/// What every command that analyses a point file first takes (analyze, normals, orient, smooth,
+/// soup, repair, reconstruct): the file and the analysis' options. main.cpp registers them once.
+struct AnalysisInput {
   CommonOptions common;
-  std::filesystem::path input, output, rings;
+  std::filesystem::path input;
   AnalysisParams params;
-  bool ascii = false;
   bool drop_invalid = false;
 };
 
+struct AnalyzeOptions {
+  AnalysisInput in;
+  std::filesystem::path output, rings;
+  bool ascii = false;
+  bool orient = false;  ///< consistently outward normals (onering orient)
+};
+
 struct NormalsOptions {
-  CommonOptions common;
-  std::filesystem::path input, output;
+  AnalysisInput in;  ///< in.params for --method onering; in.params.k also for the baselines
+  std::filesystem::path output;
   std::string method = "onering";
-  AnalysisParams params;  ///< for --method onering
-  int k = 25;
   int reweight = 0;
   bool ascii = false;
   bool timing = false;  ///< print the referee's TIMING line
-  bool drop_invalid = false;
+  bool orient = false;
+};
+
+/// onering orient (cmd_orient.cpp): the analysis, then outward normals over the one-ring graph.
+struct OrientOptions {
+  AnalysisInput in;
+  std::filesystem::path output, rings;
+  bool ascii = false;
 };
 
 struct InfoOptions {
@@ -57,6 +70,7 @@ struct BenchOptions {
 };
 
 int run_analyze(const AnalyzeOptions& o);
+int run_orient(const OrientOptions& o);
 int run_normals(const NormalsOptions& o);
 int run_info(const InfoOptions& o);
 int run_bench(const BenchOptions& o);

@@ -57,6 +57,20 @@ void apply_sets(AnalysisParams& p, const std::vector<std::string>& sets) {
   p.validate();
 }
 
+// The input of a command that analyses a point file first, and the analysis' options. The --set
+// list is applied after parsing (finish_input), so that it comes after -k and --features.
+struct InputRegistration {
+  AnalysisInput* in;
+  std::vector<std::string> sets;
+};
+void add_analysis_input(CLI::App* app, InputRegistration& r) {
+  app->add_option("input", r.in->input, "Point file: .ply .xyz .xyzn .pts .pwn .txt .csv .off .obj")->required();
+  app->add_flag("--drop-invalid", r.in->drop_invalid, "Drop points with NaN/Inf coordinates instead of failing");
+  add_analysis_params(app, r.in->params, r.sets);
+  add_common(app, r.in->common);
+}
+void finish_input(InputRegistration& r) { apply_sets(r.in->params, r.sets); }
+
 // The options of the speed benchmarks, on `bench` itself and on each of its speed subcommands.
 void add_speed_options(CLI::App* c, BenchOptions& bench, std::vector<std::string>& sets) {
   c->add_option("--points", bench.sizes, "Point counts (default: 100000 1000000)")->expected(1, -1);
@@ -96,34 +110,42 @@ int main(int argc, char** argv) {
       "Run 'onering COMMAND --help' for a command's options.");
 
   AnalyzeOptions analyze;
-  std::vector<std::string> analyze_sets;
+  InputRegistration analyze_in{&analyze.in, {}};
   CLI::App* a = app.add_subcommand("analyze",
                                    "Full analysis: normal, one-ring, shape class, feature size, scores, "
                                    "confidence per point, written as PLY");
-  a->add_option("input", analyze.input, "Point file: .ply .xyz .xyzn .pts .pwn .txt .csv .off .obj")->required();
   a->add_option("-o,--output", analyze.output, "Output PLY (x y z, nx ny nz, colour by class, scalar properties)")
       ->required();
   a->add_option("--rings", analyze.rings, "Also write the one-rings (PLY with an 'onering' element)");
+  a->add_flag("--orient", analyze.orient, "Orient the normals consistently outward (as 'onering orient')");
   a->add_flag("--ascii", analyze.ascii, "ASCII PLY instead of binary");
-  a->add_flag("--drop-invalid", analyze.drop_invalid, "Drop points with NaN/Inf coordinates instead of failing");
-  add_analysis_params(a, analyze.params, analyze_sets);
-  add_common(a, analyze.common);
+  add_analysis_input(a, analyze_in);
+
+  OrientOptions orient;
+  InputRegistration orient_in{&orient.in, {}};
+  CLI::App* o = app.add_subcommand("orient",
+                                   "The analysis with consistently outward normals, propagated over the one-ring "
+                                   "graph; points that could not be oriented with confidence are flagged");
+  o->add_option("-o,--output", orient.output, "Output PLY: the analysis PLY with oriented nx ny nz and 'oriented' "
+                                              "(1, or 0 for the flagged points)")
+      ->required();
+  o->add_option("--rings", orient.rings, "Also write the one-rings, counter-clockwise about the oriented normals");
+  o->add_flag("--ascii", orient.ascii, "ASCII PLY instead of binary");
+  add_analysis_input(o, orient_in);
 
   NormalsOptions normals;
-  std::vector<std::string> normals_sets;
+  InputRegistration normals_in{&normals.in, {}};
   CLI::App* n = app.add_subcommand("normals", "Normals only, by the paper's method or a fitting baseline");
-  n->add_option("input", normals.input, "Point file")->required();
   n->add_option("-o,--output", normals.output, "Output PLY (x y z nx ny nz)")->required();
   n->add_option("-m,--method", normals.method, "onering (default), svd, quadratic or cubic")
       ->check(CLI::IsMember({"onering", "svd", "quadratic", "cubic"}));
   n->add_option("--reweight", normals.reweight, "Baselines: rounds of normal-based re-weighting (paper: 1)")
       ->check(CLI::Range(0, 10));
+  n->add_flag("--orient", normals.orient, "Orient the normals consistently outward (--method onering)");
   n->add_flag("--ascii", normals.ascii, "ASCII PLY instead of binary");
   n->add_flag("--timing", normals.timing,
               "Print 'TIMING load_s=.. compute_s=.. write_s=..' on stdout (the referee's peer contract)");
-  n->add_flag("--drop-invalid", normals.drop_invalid, "Drop points with NaN/Inf coordinates instead of failing");
-  add_analysis_params(n, normals.params, normals_sets);
-  add_common(n, normals.common);
+  add_analysis_input(n, normals_in);
 
   InfoOptions info;
   CLI::App* i = app.add_subcommand("info", "Describe a point file or a one-rings file");
@@ -244,12 +266,15 @@ int main(int argc, char** argv) {
 
   try {
     if (a->parsed()) {
-      apply_sets(analyze.params, analyze_sets);
+      finish_input(analyze_in);
       return run_analyze(analyze);
     }
+    if (o->parsed()) {
+      finish_input(orient_in);
+      return run_orient(orient);
+    }
     if (n->parsed()) {
-      apply_sets(normals.params, normals_sets);
-      normals.k = normals.params.k;
+      finish_input(normals_in);
       return run_normals(normals);
     }
     if (i->parsed()) return run_info(info);

@@ -25,7 +25,7 @@ void check_rings(const std::string& file, const OneRings& rings, std::size_t n) 
 }  // namespace
 
 void write_analysis_ply(const std::filesystem::path& file, const PointSet& points, const PointAnalysis& analysis,
-                        const WriteOptions& options) {
+                        const WriteOptions& options, const std::vector<PlyColumn>& extra) {
   const std::string name = file.string();
   const std::size_t n = points.size();
   require_rows(name, "analysis normals", analysis.normals.size(), n);
@@ -50,6 +50,11 @@ void write_analysis_ply(const std::filesystem::path& file, const PointSet& point
   vertex.columns.push_back(PlyColumn::of_doubles("noise_score", PlyType::Float32, analysis.noise_score));
   vertex.columns.push_back(PlyColumn::of_doubles("ring_score", PlyType::Float32, analysis.ring_score));
   vertex.columns.push_back(PlyColumn::of_list_sizes("ring_size", analysis.rings.offsets));
+  for (const PlyColumn& c : extra) {
+    if (std::any_of(vertex.columns.begin(), vertex.columns.end(), [&](const PlyColumn& x) { return x.name == c.name; }))
+      writer_argument_error(name, "extra column name '" + c.name + "' is used twice");
+    vertex.columns.push_back(c);
+  }
   write_ply(file, {vertex}, options);
 }
 

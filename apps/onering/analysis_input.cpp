@@ -1,0 +1,63 @@
+#include "analysis_input.hpp"
+
+#include "cmd_common.hpp"
+#include "progress.hpp"
+
+#include "onering/analysis/analyze.hpp"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace onering::cli {
+
+AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label) {
+  const auto start = std::chrono::steady_clock::now();
+  AnalysedInput a;
+  a.read = read_input(o.input, o.drop_invalid, o.common.quiet);
+  a.read_seconds = seconds_since(start);
+  Progress progress(label, o.common.quiet);
+  a.analysis =
+      with_file_context(o.input, [&] { return analyze(a.read.points, o.params, progress.control(o.common.threads)); });
+  a.analysis_seconds = seconds_since(start) - a.read_seconds;
+  return a;
+}
+
+void orient_input(AnalysedInput& a, const CommonOptions& common) {
+  Progress progress("orient", common.quiet);
+  a.orientation = orient_normals(a.read.points, a.analysis, {}, progress.control(common.threads));
+  apply_orientation(a.analysis, *a.orientation);
+}
+
+void print_analysis_summary(const PointAnalysis& result) {
+  const std::size_t n = result.size();
+  std::array<std::size_t, kShapeClassCount> per_class{};
+  std::array<std::size_t, 3> per_status{};
+  double confidence = 0, ring = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ++per_class[static_cast<std::size_t>(result.shape[i])];
+    ++per_status[static_cast<std::size_t>(result.status[i])];
+    confidence += result.confidence[i];
+    ring += static_cast<double>(result.rings.ring(i).size());
+  }
+  std::printf("shapes:");
+  for (int c = 0; c < kShapeClassCount; ++c)
+    if (per_class[static_cast<std::size_t>(c)] > 0)
+      std::printf(" %s %.1f%%", std::string(shape_name(static_cast<ShapeClass>(c))).c_str(),
+                  100.0 * static_cast<double>(per_class[static_cast<std::size_t>(c)]) / static_cast<double>(n));
+  std::printf("\nmean confidence %.3f, mean one-ring size %.2f", n ? confidence / static_cast<double>(n) : 0.0,
+              n ? ring / static_cast<double>(n) : 0.0);
+  if (per_status[1] > 0) std::printf(", %zu points without a valid one-ring", per_status[1]);
+  if (per_status[2] > 0) std::printf(", %zu degenerate neighbourhoods", per_status[2]);
+  if (result.duplicates_merged > 0) std::printf(", %zu exact duplicates merged", result.duplicates_merged);
+  std::printf("\n");
+}
+
+void print_orientation_summary(const OrientationResult& o) {
+  std::printf("orientation: %zu component(s), %zu turned outward", o.components, o.flipped_components);
+  if (o.ambiguous_components > 0) std::printf(", %zu open or flat (no outside)", o.ambiguous_components);
+  std::printf("; %zu point(s) could not be oriented with confidence (%.2f s)\n", o.unoriented, o.seconds);
+}
+
+}  // namespace onering::cli

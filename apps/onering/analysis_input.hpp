@@ -1,0 +1,35 @@
+#pragma once
+// The first step of every command that works on a point file: read it, analyse it (sections
+// 3-6) with progress, and optionally orient the normals outward (libreconstruct). One place, so
+// that analyze, normals, orient, smooth, soup, repair and reconstruct treat input alike.
+
+#include "commands.hpp"
+
+#include "onering/analysis/point_analysis.hpp"
+#include "onering/core/io/point_io.hpp"
+#include "onering/reconstruct/orientation.hpp"
+
+#include <optional>
+
+namespace onering::cli {
+
+struct AnalysedInput {
+  io::ReadResult read;
+  PointAnalysis analysis;
+  std::optional<OrientationResult> orientation;  ///< set by orient_input
+  double read_seconds = 0, analysis_seconds = 0;
+};
+
+/// Reads o.input (InputError names the file) and analyses it; `label` names the progress line.
+AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label);
+
+/// Orients the analysis' normals outward (progress line "orient") and writes them into it.
+void orient_input(AnalysedInput& a, const CommonOptions& common);
+
+/// The analysis summary on stdout: classes, confidence, ring size, statuses, duplicates.
+void print_analysis_summary(const PointAnalysis& a);
+
+/// "N points could not be oriented with confidence" and the components, on stdout.
+void print_orientation_summary(const OrientationResult& o);
+
+}  // namespace onering::cli

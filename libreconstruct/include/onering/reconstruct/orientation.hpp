@@ -1,0 +1,63 @@
+#pragma once
+/// \file orientation.hpp
+/// Consistently outward normals over the one-ring graph (docs/reconstruction.md, "Orientation").
+///
+/// The analysis leaves every normal with a local sign convention. Here the signs are made
+/// consistent by propagation over the symmetrised one-ring graph: each edge votes for "same" or
+/// "opposite" by the dot product of its two normals and, where both rings hold the edge, by
+/// whether the two rings wind the same way around it; votes are weighted by the points'
+/// confidence. Each connected component is then turned outward by the signed volume of its
+/// oriented one-ring soup, and components enclosed by others (cavities) by the parity of their
+/// nesting, tested with the generalised winding number.
+
+#include "onering/analysis/point_analysis.hpp"
+#include "onering/core/point_set.hpp"
+#include "onering/core/run_control.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace onering {
+
+struct OrientationParams {
+  /// Weight of the ring-winding vote of an edge against the dot product of its normals (both
+  /// in [-1, 1]). The winding is combinatorial and survives where the normals turn sharply.
+  double winding_weight = 0.5;
+  /// Confidence given to the analysis' least confident points, so that they still vote.
+  double confidence_floor = 0.05;
+  /// Sweeps of local refinement after the propagation (each point takes the sign its weighted
+  /// neighbours vote for), until nothing changes.
+  int refine_sweeps = 10;
+  /// A component whose oriented soup's signed volume is below this fraction of the sum of its
+  /// triangles' absolute contributions has no decided outside (a flat or open sheet): flagged.
+  double min_volume_ratio = 0.05;
+  /// Components with fewer points are oriented by their nearest large component and flagged.
+  std::size_t min_component = 20;
+  /// A point is flagged as not confidently oriented when the weighted vote of its neighbours for
+  /// its final sign is below this fraction of their total weight (a local conflict).
+  double min_agreement = 0.0;
+};
+
+struct OrientationResult {
+  std::vector<Eigen::Vector3d> normals;  ///< N unit normals, oriented (copies as their first)
+  std::vector<std::uint8_t> confident;   ///< N: 1 when oriented with confidence
+  std::size_t unoriented = 0;            ///< points with confident == 0
+  std::size_t components = 0;            ///< components of the one-ring graph
+  std::size_t flipped_components = 0;    ///< turned over by the outward test
+  std::size_t ambiguous_components = 0;  ///< whose outward test could not decide (open, flat)
+  double seconds = 0;                    ///< time of the orientation itself
+};
+
+/// Orients the normals of `analysis` (computed for `points`) consistently and outward.
+/// \pre analysis.size() == points.size().
+OrientationResult orient_normals(const PointSet& points, const PointAnalysis& analysis,
+                                 const OrientationParams& params = {}, const RunControl& control = {});
+
+/// Writes the orientation into the analysis: normals replaced, and the one-rings of flipped
+/// points reversed so that every ring stays counter-clockwise about its point's normal.
+void apply_orientation(PointAnalysis& analysis, const OrientationResult& orientation);
+
+}  // namespace onering

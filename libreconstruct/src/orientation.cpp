@@ -1,0 +1,320 @@
+// Outward orientation over the one-ring graph (orientation.hpp, docs/reconstruction.md).
+//
+// 1. Votes: every graph edge (i, j) says "same sign" or "opposite" by n_i . n_j and, when both
+//    rings hold the edge, by the rings' winding around it; weighted by the points' confidence.
+// 2. Propagation: from the most confident point, the point with the largest support from
+//    oriented neighbours is oriented next, by the weighted vote of all its oriented neighbours
+//    (not of one tree edge, as in an MST), so one weak edge cannot flip a region.
+// 3. Refinement: points whose neighbours' weighted vote is against them flip, until none does.
+// 4. Outward: per component, the generalised winding number of its oriented fan soup just
+//    inside and just outside its points; components inside other components (cavities) by the
+//    parity of their nesting.
+
+#include "onering/reconstruct/orientation.hpp"
+
+#include "onering/core/error.hpp"
+#include "onering/core/knn_index.hpp"
+#include "onering/reconstruct/neighbourhood_graph.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <queue>
+#include <utility>
+
+namespace onering {
+
+namespace {
+
+// Position of x in ring r, or -1.
+int position(std::span<const std::uint32_t> r, std::uint32_t x) {
+  for (std::size_t k = 0; k < r.size(); ++k)
+    if (r[k] == x) return static_cast<int>(k);
+  return -1;
+}
+
+// The winding vote of edge (i, j): +1 when the two rings wind the same way around it, -1 when
+// opposite, 0 when it cannot tell (one-sided edge, too small rings). Where the rings agree, the
+// point after j in i's ring comes just before i in j's ring, and the point before j just after i.
+double winding_vote(const OneRings& rings, std::uint32_t i, std::uint32_t j) {
+  const auto ri = rings.ring(i), rj = rings.ring(j);
+  if (ri.size() < 3 || rj.size() < 3) return 0;
+  const int pj = position(ri, j), pi = position(rj, i);
+  if (pj < 0 || pi < 0) return 0;
+  const std::size_t ni = ri.size(), nj = rj.size();
+  const std::uint32_t after_j = ri[(static_cast<std::size_t>(pj) + 1) % ni];
+  const std::uint32_t before_j = ri[(static_cast<std::size_t>(pj) + ni - 1) % ni];
+  const std::uint32_t after_i = rj[(static_cast<std::size_t>(pi) + 1) % nj];
+  const std::uint32_t before_i = rj[(static_cast<std::size_t>(pi) + nj - 1) % nj];
+  double v = 0;
+  v += after_j == before_i ? 0.5 : after_j == after_i ? -0.5 : 0.0;
+  v += before_j == after_i ? 0.5 : before_j == before_i ? -0.5 : 0.0;
+  return v;
+}
+
+// Solid angle of triangle (a, b, c) seen from q, signed by its orientation (Van Oosterom &
+// Strackee 1983), divided by 4 pi: a closed surface oriented outward winds 1 around its inside.
+double winding(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d x = a - q, y = b - q, z = c - q;
+  const double lx = x.norm(), ly = y.norm(), lz = z.norm();
+  const double num = x.dot(y.cross(z));
+  const double den = lx * ly * lz + x.dot(y) * lz + x.dot(z) * ly + y.dot(z) * lx;
+  return std::atan2(num, den) / (2 * std::numbers::pi);
+}
+
+struct Triangle {
+  std::uint32_t a, b, c;
+};
+
+}  // namespace
+
+OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a, const OrientationParams& p,
+                                 const RunControl& control) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = points.size();
+  ONERING_ASSERT(a.size() == n);
+  const NeighbourhoodGraph g = neighbourhood_graph(a);
+  const std::vector<Eigen::Vector3d>& pos = points.positions;
+
+  // 1. Edge votes, in the graph's CSR layout (each undirected edge stored twice, same value).
+  std::vector<double> vote(g.targets.size(), 0.0);
+  auto conf = [&](std::size_t i) { return std::max(a.confidence[i], p.confidence_floor); };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+      const std::uint32_t j = g.targets[e];
+      const double dot = a.normals[i].dot(a.normals[j]);
+      const double wind = g.mutual[e] ? winding_vote(a.rings, static_cast<std::uint32_t>(i), j) : 0.0;
+      vote[e] = std::sqrt(conf(i) * conf(j)) * (dot + p.winding_weight * wind);
+    }
+
+  // 2. Consensus propagation, component by component, most confident seed first.
+  std::vector<std::int8_t> sign(n, 0);  // 0: not yet oriented
+  std::vector<double> support(n, 0.0);
+  std::vector<std::uint32_t> seeds;
+  for (std::size_t i = 0; i < n; ++i)
+    if (a.is_distinct(i)) seeds.push_back(static_cast<std::uint32_t>(i));
+  std::stable_sort(seeds.begin(), seeds.end(),
+                   [&](std::uint32_t x, std::uint32_t y) { return a.confidence[x] > a.confidence[y]; });
+  using Entry = std::pair<double, std::uint32_t>;  // (support, point); ties: lower index first
+  auto later = [](const Entry& x, const Entry& y) { return x.first < y.first || (x.first == y.first && x.second > y.second); };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> heap(later);
+  std::size_t done = 0;
+  auto orient_from = [&](std::uint32_t s) {
+    sign[s] = 1;
+    heap.push({0.0, s});
+    while (!heap.empty()) {
+      const auto [sup, v] = heap.top();
+      heap.pop();
+      if (sup != support[v] && v != s) continue;  // stale entry
+      if (v != s) {
+        if (sign[v] != 0) continue;
+        double sum = 0;
+        for (std::size_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e)
+          if (sign[g.targets[e]] != 0) sum += vote[e] * sign[g.targets[e]];
+        sign[v] = sum < 0 ? -1 : 1;
+      }
+      ++done;
+      if (control.progress && done % 65536 == 0 && !control.progress(0.5 * static_cast<double>(done) / static_cast<double>(n)))
+        throw Cancelled();
+      for (std::size_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
+        const std::uint32_t w = g.targets[e];
+        if (sign[w] != 0) continue;
+        support[w] += std::abs(vote[e]);
+        heap.push({support[w], w});
+      }
+    }
+  };
+  for (const std::uint32_t s : seeds)
+    if (sign[s] == 0) orient_from(s);
+
+  // 3. Local refinement.
+  for (int sweep = 0; sweep < p.refine_sweeps; ++sweep) {
+    std::size_t flips = 0;
+    for (const std::uint32_t v : seeds) {
+      double sum = 0;
+      for (std::size_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) sum += vote[e] * sign[g.targets[e]];
+      if (sum * sign[v] < 0) {
+        sign[v] = static_cast<std::int8_t>(-sign[v]);
+        ++flips;
+      }
+    }
+    if (flips == 0) break;
+  }
+
+  // 4. Outward, per component.
+  OrientationResult r;
+  const Components comp = connected_components(g, a);
+  r.components = comp.count;
+  std::vector<std::vector<std::uint32_t>> members(comp.count);
+  for (const std::uint32_t v : seeds) members[comp.label[v]].push_back(v);
+  for (auto& m : members) std::sort(m.begin(), m.end());
+  auto normal = [&](std::size_t i) -> Eigen::Vector3d { return sign[i] * a.normals[i]; };
+  // The oriented fan soup of a component: triangles (i, r_k, r_k+1) whose geometric normal agrees
+  // with i's oriented normal (so gaps and folded wedges are left out).
+  auto fan_soup = [&](const std::vector<std::uint32_t>& m, std::vector<Triangle>& out) {
+    out.clear();
+    for (const std::uint32_t i : m) {
+      const auto ring = a.rings.ring(i);
+      if (ring.size() < 3) continue;
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        std::uint32_t b = ring[k], c = ring[(k + 1) % ring.size()];
+        if (sign[i] < 0) std::swap(b, c);  // the ring winds counter-clockwise about the analysis normal
+        const Eigen::Vector3d f = (pos[b] - pos[i]).cross(pos[c] - pos[i]);
+        if (f.dot(normal(i)) > 0) out.push_back({i, b, c});
+      }
+    }
+  };
+  auto spacing = [&](std::uint32_t i) {
+    double s = 0;
+    const auto ring = a.rings.ring(i);
+    for (const std::uint32_t j : ring) s += (pos[j] - pos[i]).norm();
+    return ring.empty() ? 0.0 : s / static_cast<double>(ring.size());
+  };
+  auto sample = [](const std::vector<std::uint32_t>& m, std::size_t count) {
+    std::vector<std::uint32_t> s;
+    const std::size_t step = std::max<std::size_t>(1, m.size() / std::max<std::size_t>(count, 1));
+    for (std::size_t k = step / 2; k < m.size() && s.size() < count; k += step) s.push_back(m[k]);
+    return s;
+  };
+  // Winding number of a soup at q.
+  auto winding_at = [&](const std::vector<Triangle>& soup, const Eigen::Vector3d& q) {
+    double w = 0;
+    for (const Triangle& t : soup) w += winding(q, pos[t.a], pos[t.b], pos[t.c]);
+    return w;
+  };
+  std::vector<char> flip(comp.count, 0), ambiguous(comp.count, 0), large(comp.count, 0);
+  std::vector<std::vector<Triangle>> soups(comp.count);
+  for (std::size_t c = 0; c < comp.count; ++c) {
+    large[c] = members[c].size() >= p.min_component;
+    if (!large[c]) continue;
+    fan_soup(members[c], soups[c]);
+    // The signed volume of the oriented soup about the component's centroid: positive when the
+    // normals point out of the volume it encloses. Overlapping fans only scale it. Against the
+    // sum of the absolute contributions, it also says how decided it is: close to 0 for a flat
+    // or otherwise open sheet, which has no outside.
+    Eigen::Vector3d o = Eigen::Vector3d::Zero();
+    for (const std::uint32_t i : members[c]) o += pos[i];
+    o /= static_cast<double>(members[c].size());
+    double volume = 0, magnitude = 0;
+    for (const Triangle& t : soups[c]) {
+      const double v = (pos[t.a] - o).dot((pos[t.b] - o).cross(pos[t.c] - o));
+      volume += v;
+      magnitude += std::abs(v);
+    }
+    const double ratio = magnitude > 0 ? volume / magnitude : 0.0;
+    ambiguous[c] = std::abs(ratio) < p.min_volume_ratio;
+    flip[c] = ratio < 0;
+  }
+  if (control.progress && !control.progress(0.8)) throw Cancelled();
+  // Cavities: a component inside an odd number of the others (the largest few) is a boundary of
+  // the solid seen from inside: its outward side faces its enclosing component's inside.
+  std::vector<std::size_t> order;
+  for (std::size_t c = 0; c < comp.count; ++c)
+    if (large[c] && !ambiguous[c]) order.push_back(c);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return members[x].size() > members[y].size(); });
+  if (order.size() > 16) order.resize(16);
+  std::vector<double> multiplicity(comp.count, 1.0);
+  if (order.size() > 1)
+    for (const std::size_t d : order) {
+      // How many fans overlap: the winding just inside a few points of the component itself.
+      const std::vector<std::uint32_t> q = sample(members[d], 2);
+      double m = 0;
+      for (const std::uint32_t i : q) {
+        const Eigen::Vector3d inward = (flip[d] ? 1.0 : -1.0) * normal(i);
+        m += std::abs(winding_at(soups[d], pos[i] + 0.5 * spacing(i) * inward));
+      }
+      multiplicity[d] = std::max(m / static_cast<double>(std::max<std::size_t>(q.size(), 1)), 1e-9);
+    }
+  for (const std::size_t c : order) {
+    if (order.size() < 2) break;
+    int depth = 0;
+    const std::vector<std::uint32_t> q = sample(members[c], 8);
+    for (const std::size_t d : order) {
+      if (d == c) continue;
+      double w = 0;
+      for (const std::uint32_t i : q) w += winding_at(soups[d], pos[i]);
+      w /= multiplicity[d] * static_cast<double>(q.size());
+      if (flip[d]) w = -w;
+      if (w > 0.5) ++depth;
+    }
+    if (depth % 2 == 1) flip[c] = !flip[c];
+  }
+  for (std::size_t c = 0; c < comp.count; ++c) r.flipped_components += flip[c] && large[c];
+  for (std::size_t c = 0; c < comp.count; ++c) r.ambiguous_components += ambiguous[c];
+
+  r.normals.resize(n);
+  r.confident.assign(n, 1);
+  for (const std::uint32_t v : seeds) {
+    const std::size_t c = comp.label[v];
+    r.normals[v] = (flip[c] ? -1.0 : 1.0) * normal(v);
+    if (ambiguous[c]) r.confident[v] = 0;
+  }
+  // Small components (and isolated points): by the nearest point of a large component, as one
+  // block, flagged.
+  std::vector<std::uint32_t> anchors;
+  for (const std::uint32_t v : seeds)
+    if (large[comp.label[v]]) anchors.push_back(v);
+  std::vector<Eigen::Vector3d> anchor_pos;
+  anchor_pos.reserve(anchors.size());
+  for (const std::uint32_t v : anchors) anchor_pos.push_back(pos[v]);
+  const bool have_anchors = !anchors.empty();
+  const KnnIndex* index = nullptr;
+  std::optional<KnnIndex> anchor_index;
+  if (have_anchors) {
+    anchor_index.emplace(anchor_pos);
+    index = &*anchor_index;
+  }
+  for (std::size_t c = 0; c < comp.count; ++c) {
+    if (large[c]) continue;
+    double agree = 0;
+    for (const std::uint32_t v : members[c]) {
+      if (!index) break;
+      std::uint32_t nearest = 0;
+      double d2 = 0;
+      index->nearest(pos[v], 1, &nearest, &d2);
+      agree += r.normals[v].dot(r.normals[anchors[nearest]]);
+    }
+    for (const std::uint32_t v : members[c]) {
+      if (agree < 0) r.normals[v] = -r.normals[v];
+      r.confident[v] = 0;
+    }
+  }
+  // A point whose oriented neighbours vote against it is a local conflict: flagged.
+  for (const std::uint32_t v : seeds) {
+    double sum = 0, total = 0;
+    for (std::size_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
+      const std::uint32_t w = g.targets[e];
+      const double same = r.normals[v].dot(a.normals[v]) * r.normals[w].dot(a.normals[w]) > 0 ? 1.0 : -1.0;
+      sum += vote[e] * same;
+      total += std::abs(vote[e]);
+    }
+    if (total > 0 && sum < p.min_agreement * total) r.confident[v] = 0;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!a.is_distinct(i)) {
+      r.normals[i] = r.normals[a.first_of[i]];
+      r.confident[i] = r.confident[a.first_of[i]];
+    }
+  r.unoriented = static_cast<std::size_t>(std::count(r.confident.begin(), r.confident.end(), 0));
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (control.progress) control.progress(1.0);
+  return r;
+}
+
+void apply_orientation(PointAnalysis& a, const OrientationResult& o) {
+  ONERING_ASSERT(o.normals.size() == a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (o.normals[i].dot(a.normals[i]) < 0) {
+      auto begin = a.rings.indices.begin() + a.rings.offsets[i];
+      std::reverse(begin, begin + (a.rings.offsets[i + 1] - a.rings.offsets[i]));
+    }
+    a.normals[i] = o.normals[i];
+  }
+}
+
+}  // namespace onering
