@@ -28,6 +28,7 @@ add_executable(onering_tests
   evaluation/test_mesh_cases.cpp
   evaluation/test_normal_metrics.cpp
   evaluation/test_bench_claims.cpp
+  evaluation/test_surface_distance.cpp
 )
 target_link_libraries(onering_tests PRIVATE onering_test_support onering::evaluation GTest::gtest_main
                       OpenMP::OpenMP_CXX onering_warnings)
@@ -42,6 +43,18 @@ execute_process(COMMAND /usr/bin/python3 -c "import open3d" RESULT_VARIABLE oner
 if(onering_open3d_result EQUAL 0)
   target_compile_definitions(onering_tests PRIVATE ONERING_OPEN3D_PYTHON="/usr/bin/python3")
 endif()
+
+# libreconstruct: section 8 (orientation, filtering, soup, repair, spherical embedding).
+add_executable(onering_reconstruct_tests
+  reconstruct/test_neighbourhood_graph.cpp
+  reconstruct/test_orientation.cpp
+  # -- further libreconstruct tests are listed below this line --
+)
+target_link_libraries(onering_reconstruct_tests PRIVATE onering_test_support onering::reconstruct onering::evaluation GTest::gtest_main
+                      OpenMP::OpenMP_CXX onering_warnings)
+target_include_directories(onering_reconstruct_tests PRIVATE ${PROJECT_SOURCE_DIR}/libreconstruct/src)
+target_compile_definitions(onering_reconstruct_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(onering_reconstruct_tests DISCOVERY_TIMEOUT 60)
 
 # The command line, driven as a user would: exit codes, error messages, thread independence.
 add_executable(onering_cli_tests cli/test_cli.cpp)

@@ -5,6 +5,8 @@ onering_add_library(onering_evaluation evaluation
   src/synthetic_patterns.cpp
   src/baselines.cpp
   src/reference_surface.cpp
+  src/surface_distance.cpp
+  src/orientation_metrics.cpp
   src/synthetic_sweep.cpp
   src/exhaustive_search.cpp
   src/mesh_cases.cpp

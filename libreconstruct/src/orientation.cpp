@@ -1,7 +1,8 @@
 // Outward orientation over the one-ring graph (orientation.hpp, docs/reconstruction.md).
 //
-// 1. Votes: every graph edge (i, j) says "same sign" or "opposite" by n_i . n_j and, when both
-//    rings hold the edge, by the rings' winding around it; weighted by the points' confidence.
+// 1. Votes: every graph edge (i, j) says "same sign" or "opposite" by n_i . n_j, by whether each
+//    point lies on the same side of the other's tangent plane (convexity), and, when both rings
+//    hold the edge, by the rings' winding around it; weighted by the points' confidence.
 // 2. Propagation: from the most confident point, the point with the largest support from
 //    oriented neighbours is oriented next, by the weighted vote of all its oriented neighbours
 //    (not of one tree edge, as in an MST), so one weak edge cannot flip a region.
@@ -88,7 +89,13 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       const std::uint32_t j = g.targets[e];
       const double dot = a.normals[i].dot(a.normals[j]);
       const double wind = g.mutual[e] ? winding_vote(a.rings, static_cast<std::uint32_t>(i), j) : 0.0;
-      vote[e] = std::sqrt(conf(i) * conf(j)) * (dot + p.winding_weight * wind);
+      // Convexity: with both normals on the same side, each point lies on the same side of the
+      // other's tangent plane (below both for a convex bend, above both for a concave one). At a
+      // sharp edge n_i . n_j is near 0 and says little; this term is largest there.
+      const Eigen::Vector3d u = pos[j] - pos[i];
+      const double len2 = u.squaredNorm();
+      const double convex = len2 > 0 ? 4 * u.dot(a.normals[i]) * -u.dot(a.normals[j]) / len2 : 0.0;
+      vote[e] = std::sqrt(conf(i) * conf(j)) * (dot + p.winding_weight * wind + p.convexity_weight * convex);
     }
 
   // 2. Consensus propagation, component by component, most confident seed first.
@@ -148,7 +155,6 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   // 4. Outward, per component.
   OrientationResult r;
   const Components comp = connected_components(g, a);
-  r.components = comp.count;
   std::vector<std::vector<std::uint32_t>> members(comp.count);
   for (const std::uint32_t v : seeds) members[comp.label[v]].push_back(v);
   for (auto& m : members) std::sort(m.begin(), m.end());
@@ -244,7 +250,10 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     }
     if (depth % 2 == 1) flip[c] = !flip[c];
   }
-  for (std::size_t c = 0; c < comp.count; ++c) r.flipped_components += flip[c] && large[c];
+  for (std::size_t c = 0; c < comp.count; ++c) {
+    r.flipped_components += flip[c] && large[c];
+    (large[c] ? r.components : r.small_components) += 1;
+  }
   for (std::size_t c = 0; c < comp.count; ++c) r.ambiguous_components += ambiguous[c];
 
   r.normals.resize(n);

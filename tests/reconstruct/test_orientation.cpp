@@ -1,0 +1,178 @@
+// Outward orientation over the one-ring graph, scored against outward truth: a bundled CAD model
+// (uniform and contour samples), several components, a cavity, a thin plate, and the flags.
+
+#include "onering/analysis/analyze.hpp"
+#include "onering/evaluation/mesh_cases.hpp"
+#include "onering/evaluation/orientation_metrics.hpp"
+#include "onering/reconstruct/neighbourhood_graph.hpp"
+#include "onering/reconstruct/orientation.hpp"
+
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <filesystem>
+#include <random>
+
+namespace onering {
+namespace {
+
+struct Oriented {
+  evaluation::OrientationScore score;
+  OrientationResult result;
+};
+
+// Analyses `points`, orients them and scores against `truth` (outward unit normals).
+Oriented orient_and_score(const PointSet& points, const std::vector<Eigen::Vector3d>& truth, int threads = 0) {
+  RunControl rc;
+  rc.threads = threads;
+  const PointAnalysis a = analyze(points, {}, rc);
+  Oriented o;
+  o.result = orient_normals(points, a, {}, rc);
+  const NeighbourhoodGraph g = neighbourhood_graph(a);
+  o.score = evaluation::score_orientation(o.result.normals, truth, o.result.confident, g.offsets, g.targets);
+  return o;
+}
+
+// A case of the bundled mesh with its truth turned outward (the faces' winding may be either).
+evaluation::MeshCase outward_case(const std::string& mesh, evaluation::MeshVariant v, std::size_t n) {
+  const ReferenceSurface m = evaluation::normalised_mesh(read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / mesh));
+  evaluation::MeshCaseParams p;
+  p.n = n;
+  p.seed = 3;
+  evaluation::MeshCase c = evaluation::make_mesh_case(m, v, p);
+  if (evaluation::signed_volume(m) < 0)
+    for (Eigen::Vector3d& t : c.truth) t = -t;
+  return c;
+}
+
+// Uniform points on a sphere, with the radial truth (times `side`: -1 for a cavity's wall).
+void add_sphere(PointSet& ps, std::vector<Eigen::Vector3d>& truth, std::size_t n, double r,
+                const Eigen::Vector3d& centre, double side, std::uint64_t seed) {
+  for (const Eigen::Vector3d& p : test::sphere_points(n, r, seed)) {
+    ps.positions.push_back(centre + p);
+    truth.push_back(side * p.normalized());
+  }
+}
+
+TEST(Orientation, FandiskUniformAndContourSamplesPointOutward) {
+  for (const auto v : {evaluation::MeshVariant::Uniform, evaluation::MeshVariant::Contour}) {
+    const evaluation::MeshCase c = outward_case("fandisk.off", v, 20000);
+    const Oriented o = orient_and_score(c.points, c.truth);
+    const double want = v == evaluation::MeshVariant::Uniform ? 0.995 : 0.98;
+    EXPECT_GE(o.score.outward_share(), want) << evaluation::variant_name(v) << ": " << o.score.inward << " inward, "
+                                            << o.score.unoriented << " unoriented of " << o.score.points;
+    EXPECT_LT(o.score.largest_wrong_share(), 0.005) << evaluation::variant_name(v);
+  }
+}
+
+TEST(Orientation, SeparateSpheresAreEachOutward) {
+  PointSet ps;
+  std::vector<Eigen::Vector3d> truth;
+  add_sphere(ps, truth, 4000, 1.0, {0, 0, 0}, 1, 1);
+  add_sphere(ps, truth, 3000, 0.5, {3, 0, 0}, 1, 2);
+  const Oriented o = orient_and_score(ps, truth);
+  EXPECT_EQ(o.result.components, 2u);
+  EXPECT_EQ(o.score.outward, ps.size());
+}
+
+TEST(Orientation, ACavityWallPointsIntoTheCavity) {
+  // A hollow ball: the outer sphere's outside is outward; the inner sphere bounds the cavity, so
+  // its outward (away from the solid) is towards the centre.
+  PointSet ps;
+  std::vector<Eigen::Vector3d> truth;
+  add_sphere(ps, truth, 5000, 1.0, {0, 0, 0}, 1, 3);
+  add_sphere(ps, truth, 2500, 0.5, {0, 0, 0}, -1, 4);
+  const Oriented o = orient_and_score(ps, truth);
+  EXPECT_EQ(o.result.components, 2u);
+  EXPECT_EQ(o.score.outward, ps.size());
+}
+
+TEST(Orientation, AThinPlateKeepsItsTwoSidesApart) {
+  // A 1 x 1 x 0.04 box sampled uniformly by area: the two large faces are 0.04 apart, about 2.5
+  // point spacings; kNN-based orientation bridges such sheets, the one-ring graph must not.
+  const std::array<double, 3> size{1.0, 1.0, 0.04};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double area_xy = size[0] * size[1], area_xz = size[0] * size[2], area_yz = size[1] * size[2];
+  const double total = 2 * (area_xy + area_xz + area_yz);
+  PointSet ps;
+  std::vector<Eigen::Vector3d> truth;
+  for (int i = 0; i < 16000; ++i) {
+    double pick = u(rng) * total;
+    Eigen::Vector3d p(u(rng) * size[0], u(rng) * size[1], u(rng) * size[2]);
+    Eigen::Vector3d n;
+    int axis = 2;
+    if ((pick -= 2 * area_xy) < 0) axis = 2;
+    else if ((pick -= 2 * area_xz) < 0) axis = 1;
+    else axis = 0;
+    const bool high = u(rng) < 0.5;
+    p[axis] = high ? size[static_cast<std::size_t>(axis)] : 0.0;
+    n = Eigen::Vector3d::Zero();
+    n[axis] = high ? 1 : -1;
+    ps.positions.push_back(p);
+    truth.push_back(n);
+  }
+  const Oriented o = orient_and_score(ps, truth);
+  EXPECT_GE(o.score.outward_share(), 0.99) << o.score.inward << " inward, " << o.score.unoriented << " unoriented";
+  EXPECT_LT(o.score.largest_wrong_share(), 0.005);
+}
+
+TEST(Orientation, SameResultForAnyThreadCount) {
+  PointSet ps;
+  std::vector<Eigen::Vector3d> truth;
+  add_sphere(ps, truth, 3000, 1.0, {0, 0, 0}, 1, 5);
+  const Oriented one = orient_and_score(ps, truth, 1), two = orient_and_score(ps, truth, 2);
+  EXPECT_EQ(one.result.normals, two.result.normals);
+  EXPECT_EQ(one.result.confident, two.result.confident);
+}
+
+TEST(Orientation, StrayPointsAreFlaggedAndCopiesFollowTheirFirst) {
+  // Contour slices leave some points without a valid one-ring that no other ring takes in: they
+  // are components of their own, oriented by their nearest neighbour but flagged.
+  evaluation::MeshCase c = outward_case("fandisk.off", evaluation::MeshVariant::Contour, 8000);
+  c.points.positions.push_back(c.points.positions[10]);  // an exact copy of point 10
+  const PointAnalysis a = analyze(c.points);
+  const OrientationResult r = orient_normals(c.points, a);
+  const NeighbourhoodGraph g = neighbourhood_graph(a);
+  const Components comp = connected_components(g, a);
+  std::vector<std::size_t> size(comp.count, 0);
+  for (const std::uint32_t l : comp.label) ++size[l];
+  std::size_t stray = 0;
+  for (std::size_t i = 0; i < c.points.size(); ++i)
+    if (size[comp.label[i]] < OrientationParams{}.min_component) {
+      EXPECT_EQ(r.confident[i], 0u) << i;
+      ++stray;
+    }
+  EXPECT_GT(stray, 0u);
+  EXPECT_EQ(r.small_components + r.components, comp.count);
+  EXPECT_LE(r.unoriented, c.points.size() / 50);  // flags stay rare: they count as wrong
+  EXPECT_EQ(r.normals.back(), r.normals[10]);
+  EXPECT_EQ(r.confident.back(), r.confident[10]);
+  for (const Eigen::Vector3d& n : r.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-9);
+}
+
+TEST(Orientation, ApplyingItReversesTheRingsOfFlippedPoints) {
+  PointSet ps;
+  std::vector<Eigen::Vector3d> truth;
+  add_sphere(ps, truth, 2000, 1.0, {0, 0, 0}, 1, 8);
+  PointAnalysis a = analyze(ps);
+  const PointAnalysis before = a;
+  const OrientationResult r = orient_normals(ps, a);
+  apply_orientation(a, r);
+  std::size_t flipped = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.normals[i], r.normals[i]);
+    const auto x = before.rings.ring(i), y = a.rings.ring(i);
+    ASSERT_EQ(x.size(), y.size());
+    const bool flip = before.normals[i].dot(a.normals[i]) < 0;
+    flipped += flip;
+    for (std::size_t k = 0; k < x.size(); ++k) EXPECT_EQ(y[k], flip ? x[x.size() - 1 - k] : x[k]);
+  }
+  EXPECT_GT(flipped, 0u);  // the analysis' sign convention is not outward everywhere on a sphere
+}
+
+}  // namespace
+}  // namespace onering
