@@ -54,7 +54,11 @@ endif()
 
 # Install + package config, so that another project can find_package(onering COMPONENTS ...).
 include(CMakePackageConfigHelpers)
-install(TARGETS onering_core onering_analysis onering_evaluation onering_reconstruct onering_warnings EXPORT oneringTargets
+set(onering_installed onering_core onering_analysis onering_evaluation onering_reconstruct onering_warnings)
+if(ONERING_WITH_CGAL)
+  list(APPEND onering_installed onering_repair)
+endif()
+install(TARGETS ${onering_installed} EXPORT oneringTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,5 +5,29 @@
 onering_add_library(onering_reconstruct reconstruct
   src/neighbourhood_graph.cpp
   src/orientation.cpp
+  src/filtering.cpp
+  src/triangle_soup.cpp
+  # the spherical embedding of section 8.1, one file per step (spherical_embedding.hpp)
+  src/embedding_input.cpp
+  src/disk_growing.cpp
+  src/isomap_equator.cpp
+  src/sphere_placement.cpp
+  src/mesh_assembly.cpp
+  src/edge_swaps.cpp
+  src/spherical_embedding.cpp
 )
 target_link_libraries(onering_reconstruct PUBLIC onering::analysis)
+# Qhull's C++ headers do not compile as C++20 with g++ 12 (DEPENDENCIES.md): the one file that
+# includes them is C++17, in an object library whose objects go into onering_reconstruct.
+add_library(onering_reconstruct_hull OBJECT src/convex_hull.cpp)
+set_target_properties(onering_reconstruct_hull PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                      CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+target_include_directories(onering_reconstruct_hull PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           ${PROJECT_SOURCE_DIR}/libanalysis/core/include)
+target_link_libraries(onering_reconstruct_hull PRIVATE Eigen3::Eigen Qhull::qhullcpp onering_warnings)
+target_sources(onering_reconstruct PRIVATE $<TARGET_OBJECTS:onering_reconstruct_hull>)
+target_link_libraries(onering_reconstruct PRIVATE Qhull::qhullcpp Spectra::Spectra)
+
+if(ONERING_WITH_CGAL)
+  add_subdirectory(repair)
+endif()

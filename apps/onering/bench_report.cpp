@@ -4,6 +4,9 @@
 
 #include "onering/core/error.hpp"
 
+#include <sys/wait.h>
+
+#include <charconv>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -84,6 +87,59 @@ bool run_plot_script(const char* script, const std::filesystem::path& dir, bool 
   const int rc = std::system((cmd + (quiet ? " >/dev/null 2>&1" : " 1>&2")).c_str());
   if (rc != 0) std::printf("%s: '%s' failed (exit %d)\n", what.c_str(), cmd.c_str(), rc);
   return rc == 0;
+}
+
+int run_logged(const std::string& command, const std::filesystem::path& log) {
+  const int rc = std::system((command + " >>" + shell_quote(log.string()) + " 2>&1").c_str());
+  if (rc == -1) return -1;
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + (WIFSIGNALED(rc) ? WTERMSIG(rc) : 0);
+}
+
+std::optional<double> timing_value(const std::filesystem::path& log, const std::string& key) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.rfind("TIMING ", 0) == 0) last = line;
+  const std::string needle = " " + key + "=";
+  const std::size_t at = last.find(needle);
+  if (at == std::string::npos) return std::nullopt;
+  try {
+    return std::stod(last.substr(at + needle.size()));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+void write_vectors(const std::filesystem::path& file, const std::vector<Eigen::Vector3d>& v) {
+  std::ofstream out(file, std::ios::binary);
+  char buf[96];
+  for (const Eigen::Vector3d& p : v) {
+    char* e = std::to_chars(buf, buf + 32, p.x()).ptr;
+    *e++ = ' ';
+    e = std::to_chars(e, e + 32, p.y()).ptr;
+    *e++ = ' ';
+    e = std::to_chars(e, e + 32, p.z()).ptr;
+    *e++ = '\n';
+    out.write(buf, e - buf);
+  }
+  out.close();
+  if (!out) throw InputError(file.string() + ": cannot write file");
+}
+
+std::vector<Eigen::Vector3d> read_vectors(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open file");
+  std::vector<Eigen::Vector3d> v;
+  std::string line;
+  std::size_t no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    double x, y, z;
+    if (std::sscanf(line.c_str(), "%lf %lf %lf", &x, &y, &z) != 3)
+      throw InputError(file.string() + ": line " + std::to_string(no) + ": expected three numbers");
+    v.emplace_back(x, y, z);
+  }
+  return v;
 }
 
 const char* build_kind() {

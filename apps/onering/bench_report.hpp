@@ -2,9 +2,12 @@
 // The benchmarks' one home for what they all report: output folders, CSV files, the paper's
 // claims as PASS / FAIL / SKIP lines and claims.csv, number formatting, and plot scripts.
 
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +62,18 @@ int report_claims(const std::vector<Claim>& claims, const std::filesystem::path&
 /// Runs scripts/SCRIPT DIR with Debian's python3 when matplotlib is there; else prints how to.
 /// Returns true when the script ran and succeeded. `what` names the plot in the messages.
 bool run_plot_script(const char* script, const std::filesystem::path& dir, bool quiet, const std::string& what);
+
+/// Runs `command` through /bin/sh with stdout and stderr appended to `log`; returns its exit
+/// status (-1 when it could not be started).
+int run_logged(const std::string& command, const std::filesystem::path& log);
+
+/// The value of KEY=VALUE on the last "TIMING ..." line of `log` (the referee's peer contract).
+std::optional<double> timing_value(const std::filesystem::path& log, const std::string& key);
+
+/// Vectors as text, "x y z" per line, shortest round-trip doubles (the referee's .xyz/.normals).
+void write_vectors(const std::filesystem::path& file, const std::vector<Eigen::Vector3d>& v);
+/// Reads such a file back; throws InputError naming it when a line is not three numbers.
+std::vector<Eigen::Vector3d> read_vectors(const std::filesystem::path& file);
 
 /// "optimised" or "debug": how this binary was built (benchmarks print it).
 const char* build_kind();

@@ -62,19 +62,12 @@ struct VariantRun {
 // The case in the referee's layout (../shared/peers: NAME.xyz, NAME.normals, NAME.eval_idx), so
 // that its peers and eval_normals.py can run on exactly these points.
 void write_case(const std::filesystem::path& dir, const std::string& name, const MeshCase& c) {
-  std::ofstream xyz(dir / (name + ".xyz")), nrm(dir / (name + ".normals")), idx(dir / (name + ".eval_idx"));
-  char buf[128];
-  for (std::size_t i = 0; i < c.points.size(); ++i) {
-    const Eigen::Vector3d& p = c.points.positions[i];
-    const Eigen::Vector3d& t = c.truth[i];
-    xyz.write(buf, std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", p.x(), p.y(), p.z()));
-    nrm.write(buf, std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", t.x(), t.y(), t.z()));
-  }
+  write_vectors(dir / (name + ".xyz"), c.points.positions);
+  write_vectors(dir / (name + ".normals"), c.truth);
+  std::ofstream idx(dir / (name + ".eval_idx"));
   for (const std::uint32_t i : c.eval_indices) idx << i << '\n';
-  xyz.close();
-  nrm.close();
   idx.close();
-  if (!xyz || !nrm || !idx) throw InputError((dir / name).string() + ".*: cannot write the case files");
+  if (!idx) throw InputError((dir / name).string() + ".eval_idx: cannot write file");
 }
 
 // The claims of section 7.2 that one mesh can check, per variant.

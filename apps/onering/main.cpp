@@ -133,6 +133,81 @@ int main(int argc, char** argv) {
   o->add_flag("--ascii", orient.ascii, "ASCII PLY instead of binary");
   add_analysis_input(o, orient_in);
 
+  SmoothOptions smooth;
+  InputRegistration smooth_in{&smooth.in, {}};
+  CLI::App* sm = app.add_subcommand("smooth", "One-ring filtering (section 8.1): each point moves towards the mean of "
+                                              "its one-ring, repeated; writes the analysis of the smoothed points");
+  sm->add_option("-o,--output", smooth.output, "Output PLY, as analyze writes it (same points, same order)")->required();
+  sm->add_option("--iterations", smooth.filter.iterations, "Iterations (default 20, the paper's figure 10)")
+      ->check(CLI::Range(0, 100000));
+  sm->add_option("--weight", smooth.filter.weight, "Weight of the one-ring mean per step (default 0.2: the paper's 80/20)")
+      ->check(CLI::Range(1e-9, 1.0));
+  sm->add_option("--reanalyse-every", smooth.filter.reanalyse_every,
+                 "Recompute the one-rings on the moved points every N iterations (default 5; 0: never)")
+      ->check(CLI::NonNegativeNumber);
+  sm->add_option_function<std::string>(
+        "--motion",
+        [&smooth](const std::string& v) {
+          smooth.filter.motion = v == "free" ? FilterMotion::Free : FilterMotion::AlongNormal;
+        },
+        "normal (default: only along the point's normal) or free (the paper's)")
+      ->check(CLI::IsMember({"normal", "free"}));
+  sm->add_option("--shrink-compensation", smooth.filter.shrink_compensation,
+                 "0..1: take back the part of each step a point's one-ring shares (default 1; 0: the paper's filter)")
+      ->check(CLI::Range(0.0, 1.0));
+  sm->add_flag("!--move-features", smooth.filter.keep_features,
+               "Also move points analysed as boundary, edge or corner (kept in place by default; needs --features)");
+  sm->add_flag("--ascii", smooth.ascii, "ASCII PLY instead of binary");
+  add_analysis_input(sm, smooth_in);
+
+#ifdef ONERING_WITH_CGAL
+  RepairOptions repair;
+  InputRegistration repair_in{&repair.in, {}};
+  CLI::App* rp = app.add_subcommand("repair", "A watertight mesh of any genus: the oriented one-ring soup wrapped by "
+                                              "CGAL's 3D alpha wrapping (section 8.1's volumetric repair)");
+  rp->add_option("-o,--output", repair.output, "Output mesh: .ply .off .obj .stl (closed, 2-manifold, outward normals)")
+      ->required();
+  rp->add_option("--alpha", repair.params.alpha_spacings, "Alpha in units of the one-rings' point spacing (default 1)")
+      ->check(CLI::PositiveNumber);
+  rp->add_option("--min-alpha", repair.params.min_alpha_diagonal,
+                 "... but at least this fraction of the bounding-box diagonal (default 0.005; 0: no floor)")
+      ->check(CLI::NonNegativeNumber);
+  rp->add_option("--offset", repair.params.offset_fraction, "Offset as a fraction of alpha (default 1/30)")
+      ->check(CLI::PositiveNumber);
+  rp->add_option("--report", repair.report, "Also write the report as JSON");
+  rp->add_flag("--ascii", repair.ascii, "ASCII PLY instead of binary");
+  add_analysis_input(rp, repair_in);
+#else
+  // Without CGAL there is no repair: not listed, and a clear usage error when called.
+  CLI::App* rp = app.add_subcommand("repair", "")->group("")->allow_extras()->prefix_command();
+#endif
+
+  SoupOptions soup;
+  InputRegistration soup_in{&soup.in, {}};
+  CLI::App* sp = app.add_subcommand("soup", "The one-ring triangle soup: every one-ring a fan of triangles, merged, "
+                                            "oriented by the outward normals, over the distinct input points");
+  sp->add_option("-o,--output", soup.output, "Output mesh: .ply .off .obj .stl (vertices = distinct input points in "
+                                             "input order, with their outward normals)")
+      ->required();
+  sp->add_option("--min-confidence", soup.soup.min_confidence,
+                 "Leave out points below this confidence (default 0: every point)")
+      ->check(CLI::Range(0.0, 1.0));
+  sp->add_flag("--ascii", soup.ascii, "ASCII PLY instead of binary");
+  add_analysis_input(sp, soup_in);
+
+  ReconstructOptions recon;
+  InputRegistration recon_in{&recon.in, {}};
+  CLI::App* rc = app.add_subcommand("reconstruct",
+                                    "Watertight genus-0 mesh through the points by spherical embedding (section "
+                                    "8.1): the analysis, outward orientation, sphere, convex hull, edge swaps");
+  rc->add_option("-o,--output", recon.output, "Output mesh: .ply .off .obj .stl (outward vertex normals; "
+                                              "vertices = the distinct input points in input order)")
+      ->required();
+  rc->add_option("--sphere", recon.sphere, "Also write each input point's position on the unit sphere (PLY)");
+  rc->add_option("--report", recon.report, "Also write the report as JSON");
+  rc->add_flag("--ascii", recon.ascii, "ASCII PLY instead of binary");
+  add_analysis_input(rc, recon_in);
+
   NormalsOptions normals;
   InputRegistration normals_in{&normals.in, {}};
   CLI::App* n = app.add_subcommand("normals", "Normals only, by the paper's method or a fitting baseline");
@@ -193,6 +268,26 @@ int main(int argc, char** argv) {
       b->add_subcommand("analyze", "The full analysis: points/second, time per stage (table 2), memory");
   for (CLI::App* c : {b_knn, b_base, b_analyze}) add_speed_options(c, bench, bench_sets);
   // -- further bench subcommands are registered below this line, one block each --
+  BenchReconstructOptions recon_bench;  // bench reconstruct: section 8.1 (cmd_bench_reconstruct.cpp)
+  std::vector<std::string> recon_sets;
+  CLI::App* b_recon = b->add_subcommand("reconstruct",
+                                        "Section 8.1 on a triangle mesh: points sampled from it reconstructed by "
+                                        "spherical embedding, topology, two-way distances, faces against the true "
+                                        "normal, time per step at several sizes, CSV + PASS/FAIL");
+  b_recon->add_option("mesh", recon_bench.mesh, "Triangle mesh: .off .ply .obj")->required();
+  b_recon->add_option("--n", recon_bench.n, "Points of the scored run (default 20000)")->check(CLI::Range(100, 100000000));
+  b_recon->add_option("--points", recon_bench.sizes, "Point counts of the timing runs (default 10000 50000 200000)")
+      ->expected(0, -1);
+  b_recon->add_option("--noise", recon_bench.noise, "Gaussian noise sigma per coordinate, fraction of the diagonal")
+      ->check(CLI::NonNegativeNumber);
+  b_recon->add_option("--samples", recon_bench.samples, "Area samples per direction of the distances (default 200000)")
+      ->check(CLI::Range(1000, 100000000));
+  b_recon->add_option("--out", recon_bench.out, "Output folder (default: bench-reconstruct)");
+  b_recon->add_option("--case-seed", recon_bench.seed, "Seed of the sampled points (default 0)");
+  b_recon->add_flag("--strict", recon_bench.strict, "Exit 1 when a claim of the issue fails");
+  b_recon->add_flag("--no-open3d", recon_bench.no_open3d, "Do not time Open3D's Poisson reconstruction");
+  add_analysis_params(b_recon, recon_bench.params, recon_sets);
+  add_common(b_recon, recon_bench.common);
   BenchMeshOptions mesh_bench;  // bench mesh: section 7.2, table 1 and figure 8 (cmd_bench_mesh.cpp)
   std::vector<std::string> mesh_sets;
   CLI::App* b_mesh = b->add_subcommand("mesh",
@@ -214,6 +309,60 @@ int main(int argc, char** argv) {
                    "(MESH_VARIANT.xyz, .normals, .eval_idx) into the folder");
   add_analysis_params(b_mesh, mesh_bench.params, mesh_sets);
   add_common(b_mesh, mesh_bench.common);
+  BenchOrientOptions orient_bench;  // bench orient: outward share against the peers (cmd_bench_orient.cpp)
+  std::vector<std::string> orient_sets;
+  CLI::App* b_orient = b->add_subcommand("orient", "Outward share of the orientation on a mesh's variants, beside "
+                                                   "CGAL's mst_orient_normals and Open3D's (when ../shared/peers is there)");
+  b_orient->add_option("mesh", orient_bench.mesh, "Triangle mesh: .off .ply .obj")->required();
+  b_orient->add_option("--n", orient_bench.n, "Points per sampled variant (default 20000)")
+      ->check(CLI::Range(100, 100000000));
+  b_orient->add_option("--variants", orient_bench.variants,
+                       "Comma list (default: uniform,contour,gradient,noise_low; see bench mesh)");
+  b_orient->add_option("--out", orient_bench.out, "Output folder (default: bench-orient)");
+  b_orient->add_option("--case-seed", orient_bench.seed, "Seed of the sampled variants (default 0)");
+  b_orient->add_option("--peers", orient_bench.peers, "The referee's folder (default: ../shared/peers of the source tree)");
+  b_orient->add_option("--peers-build", orient_bench.peers_build, "Where the referee's cgal_normals was built "
+                                                                  "(default: PEERS/build)");
+  b_orient->add_option("--peer-k", orient_bench.peer_k, "k of the peers (default 18)")->check(CLI::Range(3, 1000));
+  b_orient->add_flag("--strict", orient_bench.strict, "Exit 1 when a claim fails");
+  add_analysis_params(b_orient, orient_bench.params, orient_sets);
+  add_common(b_orient, orient_bench.common);
+  BenchSmoothOptions smooth_bench;  // bench smooth: one-ring filtering against the peers (cmd_bench_smooth.cpp)
+  std::vector<std::string> smooth_sets;
+  CLI::App* b_smooth = b->add_subcommand("smooth", "Denoising: RMS distance to the true surface before and after each "
+                                                   "filter on a noisy sphere (and MESH), CSV + PASS/FAIL");
+  b_smooth->add_option("mesh", smooth_bench.mesh, "Optional triangle mesh: .off .ply .obj");
+  b_smooth->add_option("--n", smooth_bench.n, "Points per surface (default 20000)")->check(CLI::Range(100, 100000000));
+  b_smooth->add_option("--noise", smooth_bench.noise, "Noise sigma per coordinate, fraction of the diagonal (0.005)")
+      ->check(CLI::NonNegativeNumber);
+  b_smooth->add_option("--iterations", smooth_bench.iterations, "Iterations of every filter (default 20)")
+      ->check(CLI::Range(1, 10000));
+  b_smooth->add_option("--weight", smooth_bench.weight, "Weight of every filter (default 0.2)")->check(CLI::Range(1e-9, 1.0));
+  b_smooth->add_option("--out", smooth_bench.out, "Output folder (default: bench-smooth)");
+  b_smooth->add_option("--case-seed", smooth_bench.seed, "Seed of the points and the noise (default 0)");
+  b_smooth->add_flag("--strict", smooth_bench.strict, "Exit 1 when a claim fails");
+  add_analysis_params(b_smooth, smooth_bench.params, smooth_sets);
+  add_common(b_smooth, smooth_bench.common);
+#ifdef ONERING_WITH_CGAL
+  BenchRepairOptions repair_bench;  // bench repair: the alpha wrap of the one-ring soup (cmd_bench_repair.cpp)
+  std::vector<std::string> repair_sets;
+  CLI::App* b_repair = b->add_subcommand("repair", "Volumetric repair of points sampled from a closed mesh (or the "
+                                                   "solids torus, genus2, two-spheres): topology, distances, time, memory");
+  b_repair->add_option("mesh", repair_bench.mesh, "Triangle mesh (.off .ply .obj) or torus, genus2, two-spheres")
+      ->required();
+  b_repair->add_option("--points", repair_bench.sizes, "Point counts (default: 20000 200000)")->expected(1, -1);
+  b_repair->add_option("--samples", repair_bench.samples, "Area samples per direction of the distances (200000)");
+  b_repair->add_option("--alpha", repair_bench.repair.alpha_spacings, "Alpha in units of the point spacing (default 1)")
+      ->check(CLI::PositiveNumber);
+  b_repair->add_option("--min-alpha", repair_bench.repair.min_alpha_diagonal,
+                       "... but at least this fraction of the bounding-box diagonal (default 0.005)")
+      ->check(CLI::NonNegativeNumber);
+  b_repair->add_option("--out", repair_bench.out, "Output folder (default: bench-repair)");
+  b_repair->add_option("--case-seed", repair_bench.seed, "Seed of the sampled points (default 0)");
+  b_repair->add_flag("--strict", repair_bench.strict, "Exit 1 when a claim fails");
+  add_analysis_params(b_repair, repair_bench.params, repair_sets);
+  add_common(b_repair, repair_bench.common);
+#endif
   BenchNoiseOptions noise_bench;  // bench noise: figure 10 (cmd_bench_mesh.cpp)
   std::vector<std::string> noise_sets;
   CLI::App* b_noise = b->add_subcommand("noise",
@@ -273,6 +422,27 @@ int main(int argc, char** argv) {
       finish_input(orient_in);
       return run_orient(orient);
     }
+    if (rp->parsed()) {
+#ifdef ONERING_WITH_CGAL
+      finish_input(repair_in);
+      return run_repair(repair);
+#else
+      std::fprintf(stderr, "onering: repair: this onering was built without CGAL (-DONERING_WITH_CGAL=OFF)\n");
+      return kUsage;
+#endif
+    }
+    if (sm->parsed()) {
+      finish_input(smooth_in);
+      return run_smooth(smooth);
+    }
+    if (sp->parsed()) {
+      finish_input(soup_in);
+      return run_soup(soup);
+    }
+    if (rc->parsed()) {
+      finish_input(recon_in);
+      return run_reconstruct(recon);
+    }
     if (n->parsed()) {
       finish_input(normals_in);
       return run_normals(normals);
@@ -282,10 +452,28 @@ int main(int argc, char** argv) {
     if (g->parsed()) return run_generate(gen);
     if (b->parsed()) {
       // -- further bench subcommands are dispatched below this line, one block each --
+      if (b_recon->parsed()) {
+        apply_sets(recon_bench.params, recon_sets);
+        return run_bench_reconstruct(recon_bench);
+      }
       if (b_mesh->parsed()) {
         apply_sets(mesh_bench.params, mesh_sets);
         return run_bench_mesh(mesh_bench);
       }
+      if (b_orient->parsed()) {
+        apply_sets(orient_bench.params, orient_sets);
+        return run_bench_orient(orient_bench);
+      }
+      if (b_smooth->parsed()) {
+        apply_sets(smooth_bench.params, smooth_sets);
+        return run_bench_smooth(smooth_bench);
+      }
+#ifdef ONERING_WITH_CGAL
+      if (b_repair->parsed()) {
+        apply_sets(repair_bench.params, repair_sets);
+        return run_bench_repair(repair_bench);
+      }
+#endif
       if (b_noise->parsed()) {
         apply_sets(noise_bench.params, noise_sets);
         return run_bench_noise(noise_bench);

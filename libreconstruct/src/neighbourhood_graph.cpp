@@ -45,6 +45,18 @@ NeighbourhoodGraph neighbourhood_graph(const PointAnalysis& a) {
   return g;
 }
 
+double mean_edge_length(const NeighbourhoodGraph& g, std::span<const Eigen::Vector3d> x) {
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (const std::uint32_t j : g.neighbours(i))
+      if (j > i) {
+        sum += (x[j] - x[i]).norm();
+        ++count;
+      }
+  return count ? sum / static_cast<double>(count) : 0.0;
+}
+
 Components connected_components(const NeighbourhoodGraph& g, const PointAnalysis& a) {
   const std::size_t n = g.size();
   constexpr std::uint32_t kNone = 0xffffffffu;

@@ -94,7 +94,10 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       // sharp edge n_i . n_j is near 0 and says little; this term is largest there.
       const Eigen::Vector3d u = pos[j] - pos[i];
       const double len2 = u.squaredNorm();
-      const double convex = len2 > 0 ? 4 * u.dot(a.normals[i]) * -u.dot(a.normals[j]) / len2 : 0.0;
+      // Clamped to [-1, 1]: on noisy data a short edge's offsets along the normals are mostly noise,
+      // and the ratio would otherwise outvote the normals.
+      const double convex =
+          len2 > 0 ? std::clamp(4 * u.dot(a.normals[i]) * -u.dot(a.normals[j]) / len2, -1.0, 1.0) : 0.0;
       vote[e] = std::sqrt(conf(i) * conf(j)) * (dot + p.winding_weight * wind + p.convexity_weight * convex);
     }
 
@@ -263,34 +266,36 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     r.normals[v] = (flip[c] ? -1.0 : 1.0) * normal(v);
     if (ambiguous[c]) r.confident[v] = 0;
   }
-  // Small components (and isolated points): by the nearest point of a large component, as one
-  // block, flagged.
+  // Small components (and isolated points): as one block, by the nearest points of large
+  // components. A point counts as oriented with confidence when its nearest such point is within
+  // a few of its ring spacings and their normals agree closely; the others are flagged.
   std::vector<std::uint32_t> anchors;
   for (const std::uint32_t v : seeds)
     if (large[comp.label[v]]) anchors.push_back(v);
   std::vector<Eigen::Vector3d> anchor_pos;
   anchor_pos.reserve(anchors.size());
   for (const std::uint32_t v : anchors) anchor_pos.push_back(pos[v]);
-  const bool have_anchors = !anchors.empty();
-  const KnnIndex* index = nullptr;
-  std::optional<KnnIndex> anchor_index;
-  if (have_anchors) {
-    anchor_index.emplace(anchor_pos);
-    index = &*anchor_index;
-  }
+  std::optional<KnnIndex> index;
+  if (!anchors.empty()) index.emplace(anchor_pos);
+  std::vector<std::uint32_t> nearest;
   for (std::size_t c = 0; c < comp.count; ++c) {
     if (large[c]) continue;
     double agree = 0;
-    for (const std::uint32_t v : members[c]) {
-      if (!index) break;
-      std::uint32_t nearest = 0;
+    nearest.assign(members[c].size(), 0);
+    for (std::size_t k = 0; k < members[c].size() && index; ++k) {
       double d2 = 0;
-      index->nearest(pos[v], 1, &nearest, &d2);
-      agree += r.normals[v].dot(r.normals[anchors[nearest]]);
+      index->nearest(pos[members[c][k]], 1, &nearest[k], &d2);
+      agree += r.normals[members[c][k]].dot(r.normals[anchors[nearest[k]]]);
     }
-    for (const std::uint32_t v : members[c]) {
+    for (std::size_t k = 0; k < members[c].size(); ++k) {
+      const std::uint32_t v = members[c][k];
       if (agree < 0) r.normals[v] = -r.normals[v];
       r.confident[v] = 0;
+      if (!index) continue;
+      const std::uint32_t w = anchors[nearest[k]];
+      const double reach = p.stray_reach * std::max(spacing(v), spacing(w));
+      if (r.normals[v].dot(r.normals[w]) >= p.stray_agreement && (pos[v] - pos[w]).norm() <= reach)
+        r.confident[v] = 1;
     }
   }
   // A point whose oriented neighbours vote against it is a local conflict: flagged.

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include <filesystem>
+#include <limits>
 #include <random>
 
 namespace onering {
@@ -129,23 +130,36 @@ TEST(Orientation, SameResultForAnyThreadCount) {
   EXPECT_EQ(one.result.confident, two.result.confident);
 }
 
-TEST(Orientation, StrayPointsAreFlaggedAndCopiesFollowTheirFirst) {
+TEST(Orientation, StrayPointsFollowTheirNearestLargeComponentOrAreFlagged) {
   // Contour slices leave some points without a valid one-ring that no other ring takes in: they
-  // are components of their own, oriented by their nearest neighbour but flagged.
+  // are components of their own, oriented by their nearest points of the large components, and
+  // flagged unless that neighbour's normal agrees with theirs.
   evaluation::MeshCase c = outward_case("fandisk.off", evaluation::MeshVariant::Contour, 8000);
   c.points.positions.push_back(c.points.positions[10]);  // an exact copy of point 10
   const PointAnalysis a = analyze(c.points);
-  const OrientationResult r = orient_normals(c.points, a);
+  const OrientationParams params;
+  const OrientationResult r = orient_normals(c.points, a, params);
   const NeighbourhoodGraph g = neighbourhood_graph(a);
   const Components comp = connected_components(g, a);
   std::vector<std::size_t> size(comp.count, 0);
   for (const std::uint32_t l : comp.label) ++size[l];
-  std::size_t stray = 0;
-  for (std::size_t i = 0; i < c.points.size(); ++i)
-    if (size[comp.label[i]] < OrientationParams{}.min_component) {
-      EXPECT_EQ(r.confident[i], 0u) << i;
-      ++stray;
+  std::size_t stray = 0, flagged = 0;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    if (size[comp.label[i]] >= params.min_component || !a.is_distinct(i)) continue;
+    ++stray;
+    if (!r.confident[i]) {
+      ++flagged;
+      continue;
     }
+    std::size_t nearest = 0;  // brute force over the large components' points
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < c.points.size(); ++j)
+      if (size[comp.label[j]] >= params.min_component && a.is_distinct(j)) {
+        const double d = (c.points.positions[j] - c.points.positions[i]).squaredNorm();
+        if (d < best) best = d, nearest = j;
+      }
+    EXPECT_GE(r.normals[i].dot(r.normals[nearest]), params.stray_agreement) << i;
+  }
   EXPECT_GT(stray, 0u);
   EXPECT_EQ(r.small_components + r.components, comp.count);
   EXPECT_LE(r.unoriented, c.points.size() / 50);  // flags stay rare: they count as wrong

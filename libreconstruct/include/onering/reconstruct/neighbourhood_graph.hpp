@@ -13,6 +13,8 @@
 
 #include "onering/analysis/point_analysis.hpp"
 
+#include <Eigen/Core>
+
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -38,6 +40,10 @@ struct NeighbourhoodGraph {
 /// The symmetrised one-ring graph of an analysis. Self-loops and edges to exact duplicates'
 /// copies are left out. O(N * ring size).
 NeighbourhoodGraph neighbourhood_graph(const PointAnalysis& analysis);
+
+/// The mean length of the graph's edges: the point spacing the one-rings measure (each
+/// undirected edge once). 0 for a graph without edges.
+double mean_edge_length(const NeighbourhoodGraph& graph, std::span<const Eigen::Vector3d> positions);
 
 /// Connected components of the graph: a label per point (copies get their first's label), and
 /// the count. Labels are numbered in order of each component's first point.

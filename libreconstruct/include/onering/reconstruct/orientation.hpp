@@ -26,10 +26,12 @@ struct OrientationParams {
   /// Weight of the ring-winding vote of an edge against the dot product of its normals (both
   /// in [-1, 1]). The winding is combinatorial and survives where the normals turn sharply.
   double winding_weight = 0.5;
-  /// Weight of the convexity vote, 4 (u . n_i)(-u . n_j) / |u|^2 with u = p_j - p_i: positive
+  /// Weight of the convexity vote, 4 (u . n_i)(-u . n_j) / |u|^2 clamped to [-1, 1], with
+  /// u = p_j - p_i: positive
   /// when each point lies on the same side of the other's tangent plane, as it does for two
   /// normals on the same side of a bend. It decides at sharp edges, where n_i . n_j is near 0
-  /// (measured on fandisk contour slices: 73% outward without it, 99.5% with weight 1).
+  /// (measured on fandisk contour slices: 73% outward without it, 99.5% with weight 1; the clamp
+  /// takes bunny noise_low from 99.57% to 99.99%).
   double convexity_weight = 1.0;
   /// Confidence given to the analysis' least confident points, so that they still vote.
   double confidence_floor = 0.05;
@@ -39,8 +41,13 @@ struct OrientationParams {
   /// A component whose oriented soup's signed volume is below this fraction of the sum of its
   /// triangles' absolute contributions has no decided outside (a flat or open sheet): flagged.
   double min_volume_ratio = 0.05;
-  /// Components with fewer points are oriented by their nearest large component and flagged.
+  /// Components with fewer points (stray points and clusters, e.g. points without a valid
+  /// one-ring that no other ring takes in) are oriented as a block by their nearest points of the
+  /// large components. Such a point is flagged unless its nearest large-component point is within
+  /// stray_reach of their ring spacings and their normals' dot is at least stray_agreement.
   std::size_t min_component = 20;
+  double stray_reach = 3.0;
+  double stray_agreement = 0.9;
   /// A point is flagged as not confidently oriented when the weighted vote of its neighbours for
   /// its final sign is below this fraction of their total weight (a local conflict).
   double min_agreement = 0.0;
