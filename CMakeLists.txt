@@ -8,6 +8,7 @@ endif()
 
 option(ONERING_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ONERING_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ONERING_FUZZ "Build the libFuzzer targets of the readers (tests/fuzz; clang++-14, a build folder of its own)" OFF)
 option(ONERING_WERROR "Treat warnings as errors" OFF)
 option(ONERING_WITH_CGAL "Build the volumetric repair (CGAL 3D alpha wrapping, GPL-3+) and `onering repair`" ON)
 
@@ -32,12 +33,22 @@ endif()
 add_library(onering_warnings INTERFACE)
 target_compile_options(onering_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   # OpenMesh 9.0's PropertyT<VectorT>::push_back trips GCC 12 at -O3 (DEPENDENCIES.md).
-  -Wno-maybe-uninitialized)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 if(ONERING_WERROR)
   target_compile_options(onering_warnings INTERFACE -Werror)
 endif()
 if(ONERING_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Every UBSan report is fatal, so that undefined behaviour fails the test that hit it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
+if(ONERING_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ONERING_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage instrumentation and sanitizers for all code; the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -50,6 +61,9 @@ add_subdirectory(apps)
 if(ONERING_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ONERING_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install + package config, so that another project can find_package(onering COMPONENTS ...).

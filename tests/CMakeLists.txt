@@ -15,6 +15,7 @@ add_executable(onering_tests
   core/test_point_io.cpp
   core/test_mesh_io.cpp
   core/test_mesh.cpp
+  core/test_reader_fuzz_findings.cpp  # what scripts/fuzz found in the readers (issue 14)
   # analysis: the method
   analysis/test_one_ring.cpp
   analysis/test_ring_score.cpp
@@ -48,18 +49,40 @@ endif()
 add_executable(onering_reconstruct_tests
   reconstruct/test_neighbourhood_graph.cpp
   reconstruct/test_orientation.cpp
+  reconstruct/test_filtering.cpp
+  reconstruct/test_triangle_soup.cpp
   # -- further libreconstruct tests are listed below this line --
+  # the spherical embedding of section 8.1, one file per step, and the whole (embedding_cases: shared inputs)
+  reconstruct/embedding_cases.cpp
+  reconstruct/test_embedding_input.cpp
+  reconstruct/test_disk_growing.cpp
+  reconstruct/test_isomap_equator.cpp
+  reconstruct/test_sphere_placement.cpp
+  reconstruct/test_convex_hull.cpp
+  reconstruct/test_edge_swaps.cpp
+  reconstruct/test_spherical_embedding.cpp
 )
 target_link_libraries(onering_reconstruct_tests PRIVATE onering_test_support onering::reconstruct onering::evaluation GTest::gtest_main
                       OpenMP::OpenMP_CXX onering_warnings)
 target_include_directories(onering_reconstruct_tests PRIVATE ${PROJECT_SOURCE_DIR}/libreconstruct/src)
 target_compile_definitions(onering_reconstruct_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(onering_reconstruct_tests DISCOVERY_TIMEOUT 60)
+if(ONERING_WITH_CGAL)  # the volumetric repair: its own executable, since only it links CGAL's target
+  add_executable(onering_repair_tests reconstruct/test_repair.cpp)
+  target_link_libraries(onering_repair_tests PRIVATE onering_test_support onering::reconstruct onering::repair
+                        onering::evaluation GTest::gtest_main onering_warnings)
+  gtest_discover_tests(onering_repair_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 # The command line, driven as a user would: exit codes, error messages, thread independence.
 add_executable(onering_cli_tests cli/test_cli.cpp)
 target_sources(onering_cli_tests PRIVATE cli/test_bench_synthetic.cpp)  # onering generate, bench synthetic
 target_sources(onering_cli_tests PRIVATE cli/test_bench_mesh.cpp)  # bench mesh, bench noise
+target_sources(onering_cli_tests PRIVATE cli/test_robustness.cpp)  # issue 14: degenerate input, interrupts, progress
+if(ONERING_WITH_CGAL)
+  target_compile_definitions(onering_cli_tests PRIVATE ONERING_TEST_WITH_REPAIR=1)  # test_robustness.cpp
+endif()
+target_sources(onering_cli_tests PRIVATE cli/test_reconstruct_cli.cpp)  # reconstruct, bench reconstruct
 target_compile_definitions(onering_cli_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")  # test_bench_mesh.cpp
 # test_bench_synthetic.cpp checks the PNG plots only when Debian's python3 can import matplotlib.
 execute_process(COMMAND /usr/bin/python3 -c "import matplotlib" RESULT_VARIABLE onering_matplotlib_result

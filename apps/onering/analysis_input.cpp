@@ -17,6 +17,7 @@ AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label) {
   AnalysedInput a;
   a.read = read_input(o.input, o.drop_invalid, o.common.quiet);
   a.read_seconds = seconds_since(start);
+  check_interrupt();
   Progress progress(label, o.common.quiet);
   a.analysis =
       with_file_context(o.input, [&] { return analyze(a.read.points, o.params, progress.control(o.common.threads)); });
@@ -28,6 +29,7 @@ void orient_input(AnalysedInput& a, const CommonOptions& common) {
   Progress progress("orient", common.quiet);
   a.orientation = orient_normals(a.read.points, a.analysis, {}, progress.control(common.threads));
   apply_orientation(a.analysis, *a.orientation);
+  check_interrupt();
 }
 
 void print_analysis_summary(const PointAnalysis& result) {

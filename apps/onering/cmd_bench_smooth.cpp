@@ -127,19 +127,17 @@ int run_bench_smooth(const BenchSmoothOptions& o) {
     paper.reanalyse_every = 0;
     paper.shrink_compensation = 0;
     paper.keep_features = false;
-    ours("one-ring, the paper's (free, rings once)", paper);
+    ours("one-ring, the paper's (rings once)", paper);
     FilterParams p = paper;
     p.reanalyse_every = 1;
-    ours("one-ring, free, rings every step", p);
-    p.reanalyse_every = 5;
-    ours("one-ring, free, rings every 5", p);
-    p.motion = FilterMotion::AlongNormal;
-    ours("one-ring, along normal, rings every 5", p);
-    p.shrink_compensation = 1;
-    ours("one-ring, along normal, every 5, comp.", p);
-    p.motion = FilterMotion::Free;
-    ours("one-ring, free, every 5, comp.", p);
+    ours("one-ring, the paper's, rings every step", p);
     ours("one-ring, default", FilterParams{});
+    p = FilterParams{};
+    p.motion = FilterMotion::AlongNormal;
+    ours("one-ring, default along the normal", p);
+    p = FilterParams{};
+    p.shrink_compensation = 0;
+    ours("one-ring, default without compensation", p);
     record("kNN Laplacian k=25, neighbours once",
            [&] { return knn_laplacian(noisy, 25, o.iterations, o.weight, 0, rc); });
     record("kNN Laplacian k=25, every step", [&] { return knn_laplacian(noisy, 25, o.iterations, o.weight, 1, rc); });

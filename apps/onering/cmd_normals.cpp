@@ -42,6 +42,7 @@ int run_normals(const NormalsOptions& o) {
     if (in.points.size() < bp.k + 1)
       throw InputError(o.in.input.string() + ": " + std::to_string(in.points.size()) + " points, but k = " +
                        std::to_string(bp.k) + " needs at least " + std::to_string(bp.k + 1) + "; use a smaller --k");
+    with_file_context(o.in.input, [&] { check_coordinate_range(in.points.positions); });
     Progress progress("normals", o.in.common.quiet);
     const RunControl rc = progress.control(o.in.common.threads);
     const KnnIndex index(in.points.positions);

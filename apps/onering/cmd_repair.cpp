@@ -6,6 +6,7 @@
 #include "cmd_common.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
+#include "reconstruct_report.hpp"
 
 #include "onering/core/error.hpp"
 #include "onering/core/io/mesh_io.hpp"
@@ -14,7 +15,7 @@
 #include "onering/repair/repair.hpp"
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
 namespace onering::cli {
 
@@ -53,20 +54,23 @@ int run_repair(const RepairOptions& o) {
   Mesh mesh;
   {
     Progress progress("wrap", o.in.common.quiet);
-    mesh = repair_soup(s.soup, spacing, o.params, &r);
+    mesh = repair_soup(s.soup, spacing, o.params, &r, progress.control(o.in.common.threads));
   }
+  if (mesh.n_faces() == 0)  // CGAL's wrap gave nothing (it should not): never write an empty "watertight" mesh
+    throw InputError(o.in.input.string() + ": the alpha wrap returned no faces");
+  check_interrupt();
   mesh.update_normals();
   io::write_mesh(o.output, mesh, true, in.read.points.precision, o.ascii);
   const std::string summary = fmt_report(r, o.output.string(), seconds_since(start));
   if (!o.report.empty()) {
-    std::ofstream json(o.report);
+    std::ostringstream json;
     json << "{\"vertices\": " << r.vertices << ", \"faces\": " << r.faces << ", \"components\": " << r.components
          << ", \"euler\": " << r.euler << ", \"genus\": " << r.genus << ", \"alpha\": " << r.alpha
          << ", \"offset\": " << r.offset << ", \"spacing\": " << r.spacing << ", \"attempts\": " << r.attempts
          << ", \"leaked\": " << (r.leaked ? "true" : "false") << ", \"outward\": " << (r.outward ? "true" : "false")
          << ", \"volume\": " << r.volume << ", \"soup_volume\": " << r.soup_volume << ", \"wrap_seconds\": " << r.seconds
          << ", \"seconds\": " << seconds_since(start) << "}\n";
-    if (!json) throw InputError(o.report.string() + ": cannot write file");
+    write_text_atomically(o.report, json.str());
   }
   if (!o.in.common.quiet) std::fputs(summary.c_str(), stdout);
   return kOk;

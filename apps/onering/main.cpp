@@ -1,14 +1,17 @@
 // onering: the command-line tool. This file holds the subcommand table and the options (the only
 // translation unit that includes CLI11); the work of each subcommand is in cmd_<name>.cpp.
-// Exit codes: 0 ok, 1 bad input, 2 usage (including CLI11's own parse errors), 3 internal error.
+// Exit codes: 0 ok, 1 bad input, 2 usage (including CLI11's own parse errors), 3 internal error,
+// 130 / 143 interrupted by SIGINT / SIGTERM.
 
 #include "commands.hpp"
+#include "progress.hpp"
 
 #include "onering/core/error.hpp"
 #include "onering/core/run_control.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -24,7 +27,7 @@ using namespace onering::cli;
 void add_common(CLI::App* app, CommonOptions& c) {
   app->add_option("--threads", c.threads, "Threads (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
-  app->add_flag("-q,--quiet", c.quiet, "No progress or summary on stderr");
+  app->add_flag("-q,--quiet", c.quiet, "No progress (stderr, on a terminal) and no summary (stdout)");
 }
 
 // --k, --shape-k, --seed and the generic --set name=value for every other parameter.
@@ -97,7 +100,23 @@ int run_params(bool markdown) {
 }
 }  // namespace
 
+int run_command(int argc, char** argv);
+
+// SIGINT / SIGTERM: the work stops at its next progress report, nothing is written, and the exit
+// code is 128 + the signal (130, 143) with one line on stderr (docs/robustness.md).
 int main(int argc, char** argv) {
+  install_interrupt_handling();
+  const int code = run_command(argc, argv);
+  if (const int sig = interrupt_signal()) {
+    if (code == kOk)  // the signal came while the outputs were being written: they are complete
+      std::fprintf(stderr, "onering: interrupted by %s after the outputs were written\n",
+                   sig == SIGINT ? "SIGINT" : "SIGTERM");
+    return 128 + sig;
+  }
+  return code;
+}
+
+int run_command(int argc, char** argv) {
   CLI::App app{
       "onering: normals, one-rings, shape classes and confidence for point clouds\n"
       "(Grimm & Smart, \"Shape Classification and Normal Estimation for Non-uniformly Sampled, Noisy "
@@ -106,7 +125,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("onering ") + ONERING_VERSION);
   app.require_subcommand(1, 1);
   app.footer(
-      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 internal error.\n"
+      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 internal error, 130/143 interrupted (SIGINT/SIGTERM).\n"
       "Run 'onering COMMAND --help' for a command's options.");
 
   AnalyzeOptions analyze;
@@ -143,17 +162,17 @@ int main(int argc, char** argv) {
   sm->add_option("--weight", smooth.filter.weight, "Weight of the one-ring mean per step (default 0.2: the paper's 80/20)")
       ->check(CLI::Range(1e-9, 1.0));
   sm->add_option("--reanalyse-every", smooth.filter.reanalyse_every,
-                 "Recompute the one-rings on the moved points every N iterations (default 5; 0: never)")
+                 "Recompute the one-rings on the moved points every N iterations (default 2; 0: never)")
       ->check(CLI::NonNegativeNumber);
   sm->add_option_function<std::string>(
         "--motion",
         [&smooth](const std::string& v) {
-          smooth.filter.motion = v == "free" ? FilterMotion::Free : FilterMotion::AlongNormal;
+          smooth.filter.motion = v == "normal" ? FilterMotion::AlongNormal : FilterMotion::Free;
         },
-        "normal (default: only along the point's normal) or free (the paper's)")
+        "free (default, as the paper's) or normal (only along the point's normal)")
       ->check(CLI::IsMember({"normal", "free"}));
   sm->add_option("--shrink-compensation", smooth.filter.shrink_compensation,
-                 "0..1: take back the part of each step a point's one-ring shares (default 1; 0: the paper's filter)")
+                 "0..1: take back the part of each step a point's one-ring shares (default 0.75; 0: the paper's filter)")
       ->check(CLI::Range(0.0, 1.0));
   sm->add_flag("!--move-features", smooth.filter.keep_features,
                "Also move points analysed as boundary, edge or corner (kept in place by default; needs --features)");
@@ -493,6 +512,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "onering: %s\n", e.what());
     return kUsage;
   } catch (const Cancelled&) {
+    if (const int sig = interrupt_signal()) {
+      std::fprintf(stderr, "onering: interrupted by %s; %s\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
+                   outputs_started() ? "the outputs started before it are complete" : "no output was written");
+      return 128 + sig;
+    }
     std::fprintf(stderr, "onering: cancelled\n");
     return kInternal;
   } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 #include "bench_report.hpp"
 
 #include "onering/core/error.hpp"
+#include "onering/core/io/point_io.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -25,7 +26,7 @@ void print_embedding_report(const EmbeddingReport& r) {
               r.faces_against_normals, r.faces ? 100.0 * static_cast<double>(r.faces_against_normals) / static_cast<double>(r.faces) : 0.0,
               r.edges_not_in_graph, r.edges ? 100.0 * static_cast<double>(r.edges_not_in_graph) / static_cast<double>(r.edges) : 0.0);
   std::printf("edge length / point spacing: mean %.3f, max %.2f, %zu edges above %g\n", r.mean_edge_ratio,
-              r.max_edge_ratio, r.long_edges, 3.0);
+              r.max_edge_ratio, r.long_edges, r.long_edge_ratio);
   const SpherePlacement& s = r.sphere_stats;
   std::printf(
       "steps: disks %zu + %zu points, band %zu (Isomap: %zu landmarks, lambda2/lambda1 %.3f, largest gap %.3f rad); "
@@ -59,8 +60,8 @@ std::string embedding_json(const EmbeddingReport& r, const std::string& extra) {
   add(fmt("\"euler_characteristic\": %ld", r.euler));
   add(fmt("\"faces_against_analysis_normals\": %zu", r.faces_against_normals));
   add(fmt("\"edges_not_in_one_ring_graph\": %zu", r.edges_not_in_graph));
-  add(fmt("\"edge_length_over_spacing\": {\"mean\": %.6g, \"max\": %.6g, \"above_3\": %zu}", r.mean_edge_ratio,
-          r.max_edge_ratio, r.long_edges));
+  add(fmt("\"edge_length_over_spacing\": {\"mean\": %.6g, \"max\": %.6g, \"long\": %zu, \"long_above\": %g}",
+          r.mean_edge_ratio, r.max_edge_ratio, r.long_edges, r.long_edge_ratio));
   add(fmt("\"signed_volume\": %.17g", r.volume));
   add(fmt("\"faces_reversed\": %s", r.reversed ? "true" : "false"));
   add(fmt("\"input\": {\"components\": %zu, \"stray_points\": %zu, \"boundary_points\": %zu, \"longest_boundary_run\": %zu, "
@@ -87,6 +88,7 @@ std::string embedding_json(const EmbeddingReport& r, const std::string& extra) {
 }
 
 void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
+  io::before_write();
   std::filesystem::path tmp = file;
   tmp += ".tmp";
   {

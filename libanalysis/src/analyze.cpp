@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -43,6 +44,35 @@ struct ThreadState {
 };
 }  // namespace
 
+// Squared distances, the covariances and the scores must stay finite and normal doubles: refuse
+// coordinates so large that they overflow, and clouds so small that they underflow (denormals),
+// rather than return NaN normals (docs/robustness.md). Real data sits far inside both limits.
+void check_coordinate_range(const std::vector<Eigen::Vector3d>& p) {
+  if (p.empty()) return;
+  constexpr double kMaxAbs = 1e100, kMinExtent = 1e-100;
+  Eigen::Vector3d lo = p.front(), hi = p.front();
+  double max_abs = 0;
+  for (const Eigen::Vector3d& x : p) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+    max_abs = std::max(max_abs, x.cwiseAbs().maxCoeff());
+  }
+  char buf[200];
+  if (!(max_abs <= kMaxAbs)) {
+    std::snprintf(buf, sizeof buf, "a coordinate of magnitude %.3g is beyond what the analysis handles (at most %.0e)",
+                  max_abs, kMaxAbs);
+    throw InputError(buf);
+  }
+  const double extent = (hi - lo).maxCoeff();
+  if (!(extent >= kMinExtent)) {
+    std::snprintf(buf, sizeof buf,
+                  "the points span only %.3g, too small for squared distances in double precision (at least %.0e); "
+                  "scale the coordinates",
+                  extent, kMinExtent);
+    throw InputError(buf);
+  }
+}
+
 PointResult analyze_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> neighbours,
                                   const AnalysisParams& params, std::uint64_t point_seed, StageTimes* times) {
   params.validate();
@@ -63,6 +93,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     throw InputError(std::to_string(m) + " distinct points, but k = " + std::to_string(k) + " needs at least " +
                      std::to_string(k + 1) + "; use a smaller k");
   const std::size_t kn = std::min(kq, m - 1);  // neighbours fetched per point
+  check_coordinate_range(merge.unique);
 
   const KnnIndex index(merge.unique);
   const int threads = thread_count(control);

@@ -195,8 +195,8 @@ EmbeddingInput check_embedding_input(const NeighbourhoodGraph& g, std::span<cons
   count_handles(g, pos, p, r);
   if (r.handles > 0) {
     r.problem = InputProblem::Handles;
-    r.reason = "the surface has genus " + std::to_string(r.handles) +
-               " (handles; the spherical embedding needs genus 0); run 'onering repair' for a watertight mesh of it";
+    r.reason = "the surface has " + std::to_string(r.handles) + (r.handles == 1 ? " handle" : " handles") +
+               " (genus > 0; the spherical embedding needs genus 0); run 'onering repair' for a watertight mesh of it";
     return r;
   }
   return r;

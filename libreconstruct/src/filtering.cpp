@@ -9,6 +9,7 @@
 #include "onering/core/knn_index.hpp"
 #include "onering/core/parallel_for.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -65,7 +66,15 @@ PointSet filter_points(const PointSet& points, PointAnalysis& analysis, const An
   const double share = 1.0 / (analyses + 1.0);  // of the progress, per analysis; the steps are cheap
   RunControl inner;
   inner.threads = control.threads;
+  // The steps report (and can be cancelled) too, every ~200 ms: with many iterations and few
+  // re-analyses they are most of the time.
+  auto last_report = std::chrono::steady_clock::now();
   for (int it = 0; it < p.iterations; ++it) {
+    if (control.progress && std::chrono::steady_clock::now() - last_report > std::chrono::milliseconds(200)) {
+      last_report = std::chrono::steady_clock::now();
+      if (!control.progress((1 - share) * static_cast<double>(it) / static_cast<double>(p.iterations)))
+        throw Cancelled();
+    }
     if (it > 0 && p.reanalyse_every > 0 && it % p.reanalyse_every == 0) {
       const double at = share * static_cast<double>(it / p.reanalyse_every - 1);
       analysis = analyze(out, ap, part_of(control, at, at + share));

@@ -7,6 +7,7 @@
 #include "onering/core/parallel_for.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 
 #include <algorithm>
@@ -19,6 +20,9 @@ namespace onering {
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+// The seeding solve (seed_hemisphere): drop tolerance of the incomplete LU, relative residual.
+constexpr double kIncompleteLuDropTolerance = 1e-4;
+constexpr double kSolveTolerance = 1e-15;
 
 // The weighted centre of each point as a row of weights over other points (CSR, each row sums
 // to 1), fixed for the whole placement.
@@ -108,10 +112,22 @@ void seed_hemisphere(const CentreWeights& cw, const Hemispheres& h, Disk which, 
   Eigen::SparseMatrix<double> m(n, n);
   m.setFromTriplets(entries.begin(), entries.end());  // duplicates (ring and graph entries) are summed
   m.makeCompressed();
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
-  solver.compute(m);
-  ONERING_ASSERT(solver.info() == Eigen::Success);  // every disk point reaches the band: non-singular
-  const Eigen::MatrixX2d u = solver.solve(rhs);
+  // BiCGSTAB with an incomplete LU, to a relative residual of 1e-15: where thin parts crowd,
+  // neighbours end up 1e-8 of the mean spacing apart and a looser residual would move them past
+  // each other. About 12-16 iterations; half the time of a sparse LU at 200 000 points, the same
+  // meshes (docs/reconstruction.md). The LU stays as the fallback should it not converge.
+  Eigen::MatrixX2d u;
+  Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::IncompleteLUT<double>> iterative;
+  iterative.preconditioner().setDroptol(kIncompleteLuDropTolerance);
+  iterative.setTolerance(kSolveTolerance);
+  iterative.compute(m);
+  if (iterative.info() == Eigen::Success) u = iterative.solve(rhs);
+  if (iterative.info() != Eigen::Success || !u.allFinite()) {
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> direct;
+    direct.compute(m);
+    ONERING_ASSERT(direct.info() == Eigen::Success);  // every disk point reaches the band: non-singular
+    u = direct.solve(rhs);
+  }
   const double side = which == Disk::North ? 1.0 : -1.0;
   for (Eigen::Index r = 0; r < n; ++r) {
     const double ux = u(r, 0), uy = u(r, 1), r2 = ux * ux + uy * uy;
@@ -211,8 +227,9 @@ SpherePlacement place_on_sphere(const NeighbourhoodGraph& g, std::span<const Eig
   for (std::size_t k = 0; k < eq.order.size(); ++k)
     x[eq.order[k]] = Eigen::Vector3d(std::cos(eq.angle[k]), std::sin(eq.angle[k]), 0);
   const CentreWeights cw = centre_weights(g, pos, a, p);
-  seed_hemisphere(cw, h, Disk::North, x);
-  seed_hemisphere(cw, h, Disk::South, x);
+  // The two disks are independent systems (each writes only its own points): one per thread.
+  const Disk disks[] = {Disk::North, Disk::South};
+  parallel_for(2, RunControl{std::min(thread_count(control), 2), {}}, [&](std::size_t d, int) { seed_hemisphere(cw, h, disks[d], x); }, 1);
   report(0.3);
 
   // 3. The weighted-centre iteration with the equator fixed.

@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
 namespace onering {
@@ -59,6 +58,21 @@ void set_vertex_normals(Mesh& m, std::span<const std::uint32_t> point_of, std::s
   }
 }
 
+// Faces whose normal points against the sum of their corners' normals.
+std::size_t faces_against(const Mesh& m, std::span<const std::uint32_t> point_of, std::span<const Eigen::Vector3d> normals) {
+  std::size_t count = 0;
+  for (const auto f : m.faces()) {
+    auto it = m.cfv_begin(f);
+    const auto a = *it, b = *++it, c = *++it;
+    const Eigen::Vector3d n = (point(m, b) - point(m, a)).cross(point(m, c) - point(m, a));
+    const Eigen::Vector3d corner = normals[point_of[static_cast<std::size_t>(a.idx())]] +
+                                   normals[point_of[static_cast<std::size_t>(b.idx())]] +
+                                   normals[point_of[static_cast<std::size_t>(c.idx())]];
+    count += n.dot(corner) < 0;
+  }
+  return count;
+}
+
 void describe_mesh(const Mesh& m, std::span<const std::uint32_t> point_of, const NeighbourhoodGraph& g,
                    std::span<const Eigen::Vector3d> pos, std::span<const Eigen::Vector3d> normals,
                    const SphericalEmbeddingParams& p, EmbeddingReport& r) {
@@ -71,15 +85,7 @@ void describe_mesh(const Mesh& m, std::span<const std::uint32_t> point_of, const
   r.non_manifold_edges = t.non_manifold_edges + t.inconsistent_edges;
   r.non_manifold_vertices = t.non_manifold_vertices;
   r.unreferenced_vertices = t.unreferenced_vertices;
-  for (const auto f : m.faces()) {
-    auto it = m.cfv_begin(f);
-    const auto a = *it, b = *++it, c = *++it;
-    const Eigen::Vector3d n = (point(m, b) - point(m, a)).cross(point(m, c) - point(m, a));
-    const Eigen::Vector3d corner = normals[point_of[static_cast<std::size_t>(a.idx())]] +
-                                   normals[point_of[static_cast<std::size_t>(b.idx())]] +
-                                   normals[point_of[static_cast<std::size_t>(c.idx())]];
-    r.faces_against_normals += n.dot(corner) < 0;
-  }
+  r.faces_against_normals = faces_against(m, point_of, normals);
   // Local spacing: the mean length of a point's graph edges (the global mean for stray points).
   double total = 0;
   std::size_t count = 0;
@@ -102,6 +108,7 @@ void describe_mesh(const Mesh& m, std::span<const std::uint32_t> point_of, const
     r.edges_not_in_graph += !has_graph_edge(g, i, j);
   }
   r.mean_edge_ratio = r.edges ? sum / static_cast<double>(r.edges) : 0.0;
+  r.long_edge_ratio = p.long_edge_ratio;
 }
 
 }  // namespace
@@ -147,14 +154,7 @@ SphericalEmbedding spherical_embedding(const PointSet& points, const PointAnalys
   progress(0.2);
 
   // 3. The sphere.
-  SpherePlacementParams pp = p.placement;
-  if (const char* w = std::getenv("ONERING_OSW")) pp.one_sided_weight = std::atof(w);
-  if (std::getenv("ONERING_INVD")) pp.weights = SpherePlacementParams::Weights::InverseDistance;
-  if (std::getenv("ONERING_UNIF")) pp.weights = SpherePlacementParams::Weights::Uniform;
-  if (const char* w = std::getenv("ONERING_GS")) pp.graph_share = std::atof(w);
-  if (const char* w = std::getenv("ONERING_SWEEPS")) pp.max_sweeps = std::atoi(w);
-  if (const char* w = std::getenv("ONERING_RELAX")) pp.relaxation_sweeps = std::atoi(w);
-  r.sphere_stats = place_on_sphere(g, pos, a, disks, eq, pp, RunControl{control.threads, {}});
+  r.sphere_stats = place_on_sphere(g, pos, a, disks, eq, p.placement, RunControl{control.threads, {}});
   out.sphere = std::move(r.sphere_stats.sphere);
   r.sphere_stats.sphere.clear();
   r.seconds.placement = clock.lap();
@@ -207,25 +207,14 @@ SphericalEmbedding spherical_embedding(const PointSet& points, const PointAnalys
   // The hull's winding is outward when the sphere placement kept the rings counter-clockwise;
   // should most faces still point against their corners' normals, turn them over before the
   // swaps, which judge faces by those normals.
-  std::size_t against = 0;
-  for (const auto f : out.mesh.faces()) {
-    auto it = out.mesh.cfv_begin(f);
-    const auto u = *it, v = *++it, w = *++it;
-    const Eigen::Vector3d nf = (point(out.mesh, v) - point(out.mesh, u)).cross(point(out.mesh, w) - point(out.mesh, u));
-    against += nf.dot(a.normals[point_of[static_cast<std::size_t>(u.idx())]] + a.normals[point_of[static_cast<std::size_t>(v.idx())]] +
-                      a.normals[point_of[static_cast<std::size_t>(w.idx())]]) < 0;
-  }
+  const std::size_t against = faces_against(out.mesh, point_of, a.normals);
   if (2 * against > out.mesh.n_faces()) {
     out.mesh = detail::reversed(out.mesh);
     r.reversed = true;
   }
 
   // 5. Edge swaps in 3-D.
-  EdgeSwapParams sp = p.swaps;
-  if (const char* w = std::getenv("ONERING_MAXN")) sp.max_normal_deg = std::atof(w);
-  if (const char* w = std::getenv("ONERING_MAXF")) sp.max_fold_deg = std::atof(w);
-  if (std::getenv("ONERING_NORING")) sp.prefer_ring_edges = false;
-  r.swaps = swap_edges(out.mesh, point_of, g, a.normals, sp);
+  r.swaps = swap_edges(out.mesh, point_of, g, a.normals, p.swaps);
   r.seconds.swaps = clock.lap();
   progress(0.9);
 

@@ -16,34 +16,34 @@ std::recursive_mutex& openmesh_mutex() {
 }
 }  // namespace
 
+// OpenMesh's omerr and omlog write to std::cerr. We do not reconnect them: OpenMesh 9's
+// multiplex_streambuf::disconnect() drops its target without deleting it (a leak per call, found
+// by fuzzing read_mesh under LeakSanitizer). Instead std::cerr's buffer is swapped for ours while
+// the guard lives, under the lock; our own code never writes to std::cerr.
 struct OpenMeshMessages::Impl {
   std::lock_guard<std::recursive_mutex> lock{openmesh_mutex()};
   std::ostringstream text;
-  bool err_had_cerr = false, log_had_cerr = false, log_had_cout = false;
+  std::streambuf* cerr_buffer = nullptr;
 };
 
 OpenMeshMessages::OpenMeshMessages() : impl_(new Impl) {
-  impl_->err_had_cerr = omerr().disconnect(std::cerr);
-  impl_->log_had_cerr = omlog().disconnect(std::cerr);
-  impl_->log_had_cout = omlog().disconnect(std::cout);
-  omerr().connect(impl_->text);
-  omlog().connect(impl_->text);
+  omerr().flush();
+  omlog().flush();
+  std::cerr.flush();
+  impl_->cerr_buffer = std::cerr.rdbuf(impl_->text.rdbuf());
 }
 
 OpenMeshMessages::~OpenMeshMessages() {
   omerr().flush();
   omlog().flush();
-  omerr().disconnect(impl_->text);
-  omlog().disconnect(impl_->text);
-  if (impl_->err_had_cerr) omerr().connect(std::cerr);
-  if (impl_->log_had_cerr) omlog().connect(std::cerr);
-  if (impl_->log_had_cout) omlog().connect(std::cout);
+  std::cerr.rdbuf(impl_->cerr_buffer);
   delete impl_;
 }
 
 std::string OpenMeshMessages::first_message() {
   omerr().flush();
   omlog().flush();
+  std::cerr.flush();
   std::istringstream in(impl_->text.str());
   std::string line;
   while (std::getline(in, line)) {

@@ -44,6 +44,37 @@ double soup_area(const TriangleSoup& s) {
   return a / 2.0;
 }
 
+// CGAL's wrapping visitor (the hooks of CGAL::Alpha_wraps_3::internal::Wrapping_default_visitor):
+// progress and cancellation between two facets of the flood fill.
+struct ProgressVisitor {
+  const RunControl* control = nullptr;
+  double expected = 1;  // facets a wrap of this soup is guessed to treat (for the fraction only)
+  std::size_t facets = 0;
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+
+  template <typename W>
+  void on_alpha_wrapping_begin(const W&) {}
+  template <typename W>
+  void on_flood_fill_begin(const W&) {}
+  template <typename W, typename G>
+  void before_facet_treatment(const W&, const G&) {
+    if (++facets % 1024 != 0 || !control->progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::milliseconds(200)) return;
+    last = now;
+    const double f = static_cast<double>(facets) / (static_cast<double>(facets) + expected);
+    if (!control->progress(f)) throw Cancelled();
+  }
+  template <typename W, typename P>
+  void before_Steiner_point_insertion(const W&, const P&) {}
+  template <typename W, typename V>
+  void after_Steiner_point_insertion(const W&, V) {}
+  template <typename W>
+  void on_flood_fill_end(const W&) {}
+  template <typename W>
+  void on_alpha_wrapping_end(const W&) {}
+};
+
 Mesh to_mesh(const SurfaceMesh& sm) {
   TriangleSoup soup;
   std::vector<std::uint32_t> index(sm.number_of_vertices() + sm.number_of_removed_vertices(), 0);
@@ -64,10 +95,13 @@ Mesh to_mesh(const SurfaceMesh& sm) {
 
 }  // namespace
 
-Mesh repair_soup(const TriangleSoup& soup, double spacing, const RepairParams& p, RepairReport* report) {
+Mesh repair_soup(const TriangleSoup& soup, double spacing, const RepairParams& p, RepairReport* report,
+                 const RunControl& control) {
   const auto t0 = std::chrono::steady_clock::now();
   if (soup.faces.empty()) throw InputError("the soup has no faces: nothing to repair");
   if (!(spacing > 0) || !std::isfinite(spacing)) throw InputError("the point spacing is not positive: nothing to repair");
+  for (const Eigen::Vector3d& x : soup.positions)
+    if (!x.allFinite()) throw InputError("the soup has a NaN or infinite vertex: nothing to repair");
   std::vector<Point> points;
   points.reserve(soup.positions.size());
   for (const Eigen::Vector3d& x : soup.positions) points.emplace_back(x.x(), x.y(), x.z());
@@ -91,7 +125,11 @@ Mesh repair_soup(const TriangleSoup& soup, double spacing, const RepairParams& p
     wrap.clear();
     r.alpha = alpha;
     r.offset = p.offset_fraction * alpha;
-    CGAL::alpha_wrap_3(points, faces, r.alpha, r.offset, wrap);
+    ProgressVisitor visitor;
+    visitor.control = &control;
+    visitor.expected = 20.0 * static_cast<double>(faces.size());
+    CGAL::alpha_wrap_3(points, faces, r.alpha, r.offset, wrap, CGAL::parameters::default_values(),
+                       CGAL::parameters::visitor(visitor));
     r.attempts = attempt + 1;
     r.volume = wrap.number_of_faces() > 0 ? PMP::volume(wrap) : 0.0;
     const double wrap_area = wrap.number_of_faces() > 0 ? PMP::area(wrap) : 0.0;

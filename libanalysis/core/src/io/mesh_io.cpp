@@ -188,6 +188,61 @@ std::optional<std::string> off_without_comments(const std::filesystem::path& fil
   return out;
 }
 
+// The face lines of an OBJ file, checked before OpenMesh's reader sees them: it asserts (aborts
+// the process) on a face without a vertex number, e.g. "f /1 /2 /3" (found by fuzz_read_mesh).
+// Each corner must be V, V/T, V//N or V/T/N with V a vertex number (1..count, or negative:
+// relative to the vertices before the line), and a face needs at least 3 corners.
+void check_obj_faces(const std::string& name, std::string_view data) {
+  auto is_blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  auto integer = [](std::string_view t, long long& v) {
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return ec == std::errc() && p == t.data() + t.size() && !t.empty();
+  };
+  std::vector<std::string_view> lines;
+  std::size_t vertices = 0;
+  for (std::size_t pos = 0; pos < data.size();) {
+    const std::size_t nl = std::min(data.find('\n', pos), data.size());
+    std::string_view line = data.substr(pos, nl - pos);
+    pos = nl + 1;
+    while (!line.empty() && is_blank(line.front())) line.remove_prefix(1);
+    lines.push_back(line);
+    if (line.size() > 1 && line[0] == 'v' && is_blank(line[1])) ++vertices;
+  }
+  std::size_t seen = 0;  // vertices before the current line
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    const std::string_view line = lines[l];
+    if (line.size() > 1 && line[0] == 'v' && is_blank(line[1])) ++seen;
+    if (line.empty() || line[0] != 'f' || (line.size() > 1 && !is_blank(line[1]))) continue;
+    const std::string at = "line " + std::to_string(l + 1) + ": ";
+    std::size_t corners = 0;
+    for (std::size_t i = 1; i < line.size();) {
+      while (i < line.size() && is_blank(line[i])) ++i;
+      if (i >= line.size() || line[i] == '#') break;
+      const std::size_t start = i;
+      while (i < line.size() && !is_blank(line[i])) ++i;
+      const std::string_view corner = line.substr(start, i - start);
+      const std::size_t slash = corner.find('/');
+      long long v = 0, other = 0;
+      bool ok = integer(corner.substr(0, slash), v) && v != 0 &&
+                (v > 0 ? static_cast<std::size_t>(v) <= vertices : static_cast<std::size_t>(-v) <= seen);
+      if (ok && slash != std::string_view::npos) {
+        const std::string_view rest = corner.substr(slash + 1);
+        const std::size_t slash2 = rest.find('/');
+        const std::string_view t = rest.substr(0, slash2);
+        ok = (t.empty() ? slash2 != std::string_view::npos : integer(t, other)) &&
+             (slash2 == std::string_view::npos || integer(rest.substr(slash2 + 1), other));
+      }
+      if (!ok)
+        detail::fail(name, at + "face corner '" + detail::quote_token(corner) +
+                               "' is not V, V/T, V//N or V/T/N with V a vertex number (1.." +
+                               std::to_string(vertices) + " or -1..-" + std::to_string(seen) + ")");
+      ++corners;
+    }
+    if (corners < 3) detail::fail(name, at + "a face needs at least 3 vertices, found " + std::to_string(corners));
+  }
+}
+
 }  // namespace
 
 TriangleSoup read_mesh(const std::filesystem::path& file) {
@@ -209,6 +264,7 @@ TriangleSoup read_mesh(const std::filesystem::path& file) {
   // element) for truncated or malformed vertex data, which OpenMesh's readers do not always
   // detect. OpenMesh then reads the faces; both must agree on the vertices.
   io::ReadResult exact = io::read_points(file);
+  if (ext == ".obj") check_obj_faces(name, detail::load_file(file).view());
   const std::optional<FaceCount> faces = declared_faces(file, ext);
 
   OmMesh om;

@@ -20,6 +20,19 @@
 namespace onering::io {
 
 // ---------------------------------------------------------------------------------------------
+// The before-write hook
+
+namespace {
+std::atomic<BeforeWriteHook> before_write_hook{nullptr};
+}  // namespace
+
+void set_before_write_hook(BeforeWriteHook hook) { before_write_hook.store(hook); }
+
+void before_write() {
+  if (const BeforeWriteHook hook = before_write_hook.load()) hook();
+}
+
+// ---------------------------------------------------------------------------------------------
 // Shared helpers (io_common.hpp)
 
 namespace detail {
@@ -158,6 +171,7 @@ void OutputBuffer::flush() {
 
 void write_atomically(const std::filesystem::path& file, const std::function<void(OutputBuffer&)>& write) {
   namespace fs = std::filesystem;
+  before_write();
   const std::string name = file.string();
   std::error_code ec;
   if (!file.has_filename() || fs::is_directory(file, ec)) fail(name, "cannot write file: " + errno_message(EISDIR));

@@ -22,9 +22,15 @@ namespace onering {
 /// result (PointAnalysis::duplicates_merged). Parallel over points; the result is identical for
 /// any RunControl::threads.
 /// \throws ParameterError for invalid params, InputError when there are fewer than k + 1
-///         distinct points, Cancelled when the progress callback asks to stop.
+///         distinct points or the coordinates are out of range (a magnitude above 1e100, or a
+///         cloud that spans less than 1e-100), Cancelled when the progress callback asks to stop.
 PointAnalysis analyze(const PointSet& points, const AnalysisParams& params = {}, const RunControl& control = {},
                       AnalysisReport* report = nullptr);
+
+/// The range analyze() accepts: \throws InputError when a coordinate's magnitude exceeds 1e100
+/// or the points span less than 1e-100 along every axis (squared distances would overflow or
+/// underflow). Also for the baselines, which do not call analyze().
+void check_coordinate_range(const std::vector<Eigen::Vector3d>& points);
 
 /// The result for one point.
 struct PointResult {

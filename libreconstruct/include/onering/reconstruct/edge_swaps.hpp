@@ -33,7 +33,7 @@
 namespace onering {
 
 struct EdgeSwapParams {
-  double max_normal_deg = 90;  ///< a face normal further than this from a corner's normal is unsound
+  double max_normal_deg = 60;  ///< a face normal further than this from a corner's normal is unsound
   double max_fold_deg = 120;   ///< two adjacent faces whose normals differ by more than this fold
   bool prefer_ring_edges = true;  ///< rule 3
   /// The 3-D Delaunay rule need not terminate on a curved surface: swaps stop after this many

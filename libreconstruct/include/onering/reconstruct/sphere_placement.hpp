@@ -5,23 +5,33 @@
 /// the one ring of a mesh").
 ///
 /// 1. The equator: each band point on the great circle z = 0 at its Isomap angle.
-/// 2. The hemispheres: each disk's other points are seeded by the planar Tutte embedding of the
-///    disk into the unit disk with the band on its rim (a sparse solve of the weighted-centre
-///    equations, which is the fixed point the plain iteration needs O(diameter^2) sweeps to
-///    reach), lifted to its hemisphere by inverse stereographic projection (the north disk's
-///    seed point at the north pole).
-/// 3. The iteration: every non-band point moves to the weighted centre of its graph neighbours
-///    and is projected back onto the sphere (Jacobi sweeps, so the result does not depend on the
-///    thread count), until the largest move of a sweep is below `tolerance` times the mean
-///    spacing of N points on the unit sphere, sqrt(4 pi / N), or after `max_sweeps`.
-/// 4. Whole-sphere relaxation: the same sweeps with the band free as well, each followed by
-///    re-centring (the points' centroid moved back to the origin, a first-order Moebius
+/// 2. The weighted centre of a point: the mean value coordinates of the point in its own
+///    one-ring (Floater 2003, with the 3-D angles between consecutive ring neighbours), plus a
+///    small share (`graph_share`) spread over all its graph neighbours so that every point stays
+///    tied to the equator. Mean value weights reproduce a point's neighbourhood where the
+///    placement is locally affine, and do not depend on the ring's direction, so a normal the
+///    orientation got wrong does not enter the sphere. (Uniform and inverse-distance weights
+///    over the symmetrised graph are kept as options; they fold far more, see
+///    docs/reconstruction.md.)
+/// 3. The hemispheres: each disk's other points are seeded by the planar embedding of the disk
+///    into the unit disk, the band on the rim, every point at its weighted centre (one sparse
+///    solve, BiCGSTAB with an incomplete LU: the fixed point the plain iteration needs
+///    O(diameter^2) sweeps to reach), lifted to its hemisphere by inverse stereographic
+///    projection.
+/// 4. The iteration: every non-band point moves to its weighted centre on the sphere and is
+///    projected back onto it (Jacobi sweeps, so the result does not depend on the thread
+///    count), until the largest move of a sweep is below `tolerance` times the mean spacing of
+///    N points on the unit sphere, sqrt(4 pi / N), or after `max_sweeps`.
+/// 5. Whole-sphere relaxation: `relaxation_sweeps` more sweeps with the band free as well, each
+///    followed by re-centring (the centroid moved back to the origin, a first-order Moebius
 ///    normalisation), so that the seam at the equator relaxes without the sphere collapsing.
-/// 5. Fold-overs: a fan triangle (i, r_k, r_k+1) of a point's one-ring (oriented outward) whose
-///    orientation on the sphere is reversed (det[x_i, x_a, x_b] <= 0). If most are reversed the
-///    whole embedding is mirrored. Folded points and their neighbours are then relaxed again,
-///    alone, for up to `untangle_rounds` rounds; what is left is counted and handed to the hull
-///    and the edge swaps (the hull triangulates any placement; the swaps repair it in 3-D).
+/// 6. Fold-overs: a fan triangle (i, r_k, r_k+1) of a point's one-ring (counter-clockwise about
+///    the oriented normal) whose orientation on the sphere is reversed (det[x_i, x_a, x_b] <= 0).
+///    If most are reversed the whole placement is mirrored. The folded points and their
+///    neighbours are relaxed again, alone, round after round for as long as that lowers the
+///    count (at most `untangle_rounds`); the rest go to the hull, which triangulates any
+///    placement, and show up in 3-D as faces against the normals, which the edge swaps' first
+///    rule swaps away (edge_swaps.hpp).
 
 #include "onering/analysis/point_analysis.hpp"
 #include "onering/core/run_control.hpp"
@@ -38,19 +48,21 @@
 namespace onering {
 
 struct SpherePlacementParams {
-  /// Weights of the weighted centre: 1 per graph neighbour (Tutte's barycentre), or the inverse
-  /// of the 3-D distance (near neighbours pull harder). Both are symmetric, so the seeding solve
-  /// is a symmetric positive definite system.
+  /// Weights of the weighted centre: mean value coordinates in the point's one-ring (step 2),
+  /// or, over the symmetrised graph alone, 1 per neighbour (Tutte's barycentre) or the inverse
+  /// of the 3-D distance.
   enum class Weights : std::uint8_t { Uniform, InverseDistance, MeanValue };
   Weights weights = Weights::MeanValue;
-  /// Factor on the weight of a one-sided graph edge (in one of the two one-rings only).
+  /// Factor on the weight of a one-sided graph edge (in one of the two one-rings only), for the
+  /// graph weights.
   double one_sided_weight = 1.0;
-  /// MeanValue: the graph neighbours' share of the weight beside the ring's.
-  double graph_share = 0.05;
-  /// Stopping rule of the hemisphere iteration: largest move of a sweep below this fraction of
-  /// the mean spacing sqrt(4 pi / N) of N points on the unit sphere.
+  /// MeanValue: the graph neighbours' share of the weight beside the ring's (0.01 folded least
+  /// on the bundled models: 0.001 and 0.1 were no better).
+  double graph_share = 0.01;
+  /// Stopping rule of the hemisphere iteration (step 4): largest move of a sweep below this
+  /// fraction of the mean spacing sqrt(4 pi / N) of N points on the unit sphere.
   double tolerance = 1e-3;
-  int max_sweeps = 100;        ///< cap of the hemisphere iteration
+  int max_sweeps = 30;         ///< cap of the hemisphere iteration (more made no difference, docs)
   int relaxation_sweeps = 10;  ///< whole-sphere sweeps after it
   int untangle_rounds = 30;    ///< rounds of relaxing folded points and their neighbours
   /// Fan triangles wider than this at their point (degrees, in 3-D) span a gap of the ring, not

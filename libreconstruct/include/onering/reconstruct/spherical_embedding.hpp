@@ -81,6 +81,7 @@ struct EmbeddingReport {
   std::size_t edges_not_in_graph = 0;     ///< mesh edges that are not one-ring graph edges
   double mean_edge_ratio = 0, max_edge_ratio = 0;  ///< edge length / local point spacing
   std::size_t long_edges = 0;                      ///< edges above long_edge_ratio
+  double long_edge_ratio = 0;                      ///< the params' long_edge_ratio
   bool reversed = false;                           ///< faces turned over to make the volume positive
   double volume = 0;                               ///< signed volume of the result (> 0)
   EmbeddingTimes seconds;

@@ -7,6 +7,7 @@
 /// docs/reconstruction.md ("Repair") has the rule for alpha and offset and its measurements.
 
 #include "onering/core/mesh.hpp"
+#include "onering/core/run_control.hpp"
 
 #include <cstddef>
 
@@ -49,9 +50,11 @@ struct RepairReport {
 
 /// Wraps the soup (faces oriented outward, e.g. one_ring_soup of an oriented analysis) with alpha
 /// and offset from `spacing` (the mean distance of points to their one-ring neighbours).
-/// \throws InputError when the soup has no faces or spacing is not positive.
+/// `control.progress` is called every ~200 ms during each wrap with an estimated fraction (CGAL
+/// does not know how much is left); when it returns false the wrap stops and Cancelled is thrown.
+/// \throws InputError when the soup has no faces, a non-finite vertex, or spacing is not positive.
 Mesh repair_soup(const TriangleSoup& soup, double spacing, const RepairParams& params = {},
-                 RepairReport* report = nullptr);
+                 RepairReport* report = nullptr, const RunControl& control = {});
 
 /// True when two faces of the mesh intersect other than at shared vertices or edges (CGAL's
 /// Polygon_mesh_processing::does_self_intersect), for tests and benchmarks.

@@ -69,4 +69,13 @@ void write_point_ply(const std::filesystem::path& file, const PointTable& table,
 void write_normals_ply(const std::filesystem::path& file, const PointSet& points,
                        const std::vector<Eigen::Vector3d>& normals, const WriteOptions& options = {});
 
+/// A process-wide check that every writer of the library runs before it creates its file: when
+/// the hook throws, the exception propagates and the target is left as it was. The command-line
+/// tool uses it to stop at SIGINT/SIGTERM before any output exists (docs/robustness.md). Null (the
+/// default) checks nothing; set it before writers run on other threads.
+using BeforeWriteHook = void (*)();
+void set_before_write_hook(BeforeWriteHook hook);
+/// Runs the hook, if one is set: for writers outside the library.
+void before_write();
+
 }  // namespace onering::io
