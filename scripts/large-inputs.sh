@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Large inputs (issue 14): analyze on 5M points, smooth and soup on 2M, repair and reconstruct on
 # 1M, each under /usr/bin/time -v. Prints the wall time, the peak memory (maximum resident set
-# size) and both per point. The points are sampled uniformly (by area) on a torus, written as
-# binary PLY by python3 + numpy.
+# size) and both per point. The points are sampled uniformly (by area) on a torus -- on a sphere
+# for reconstruct, whose spherical embedding refuses any genus but 0 -- written as binary PLY by
+# python3 + numpy.
 # Usage: scripts/large-inputs.sh [ONERING (default build/apps/onering)] [WORK_DIR (default a temp dir)]
 #   ONERING_LARGE="analyze:5000000 smooth:2000000" runs only those (command:points, space-separated).
 set -euo pipefail
@@ -12,15 +13,19 @@ work=${2:-$(mktemp -d)}
 mkdir -p "$work"
 cases=${ONERING_LARGE:-"analyze:5000000 smooth:2000000 soup:2000000 repair:1000000 reconstruct:1000000"}
 
-make_torus() {  # make_torus N FILE
-  /usr/bin/python3 - "$1" "$2" <<'PY'
+make_surface() {  # make_surface N FILE torus|sphere
+  /usr/bin/python3 - "$1" "$2" "$3" <<'PY'
 import sys
 import numpy as np
-n, path = int(sys.argv[1]), sys.argv[2]
+n, path, shape = int(sys.argv[1]), sys.argv[2], sys.argv[3]
 R, r = 1.0, 0.4
 rng = np.random.default_rng(14)
 pts = []
 have = 0
+if shape == "sphere":  # uniform on the unit sphere: normalised Gaussian vectors
+    g = rng.normal(size=(n, 3))
+    pts.append(g / np.linalg.norm(g, axis=1)[:, None])
+    have = n
 while have < n:  # rejection sampling: uniform by area on the torus
     m = 2 * (n - have) + 1000
     u = rng.uniform(0, 2 * np.pi, m)
@@ -38,12 +43,14 @@ with open(path, 'wb') as f:
 PY
 }
 
-printf '%-12s %9s %9s %12s %10s %12s %s\n' command points seconds "us/point" "peak MiB" "bytes/point" exit
+printf '%-12s %-7s %9s %9s %12s %10s %12s %s\n' command shape points seconds "us/point" "peak MiB" "bytes/point" exit
 for c in $cases; do
   cmd=${c%%:*}
   n=${c##*:}
-  input="$work/torus-$n.ply"
-  [[ -f "$input" ]] || make_torus "$n" "$input"
+  shape=torus
+  [[ $cmd == reconstruct ]] && shape=sphere
+  input="$work/$shape-$n.ply"
+  [[ -f "$input" ]] || make_surface "$n" "$input" "$shape"
   out="$work/$cmd-$n-out.ply"
   log="$work/$cmd-$n.time"
   set +e
@@ -53,8 +60,8 @@ for c in $cases; do
   set -e
   secs=$(awk -F': ' '/Elapsed \(wall clock\)/ {n = split($2, t, ":"); s = 0; for (i = 1; i <= n; ++i) s = s * 60 + t[i]; print s}' "$log")
   kb=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$log")
-  awk -v c="$cmd" -v n="$n" -v s="$secs" -v kb="$kb" -v code="$code" \
-    'BEGIN {printf "%-12s %9d %9.1f %12.2f %10.0f %12.0f %d\n", c, n, s, 1e6 * s / n, kb / 1024, kb * 1024 / n, code}'
+  awk -v c="$cmd" -v shape="$shape" -v n="$n" -v s="$secs" -v kb="$kb" -v code="$code" \
+    'BEGIN {printf "%-12s %-7s %9d %9.1f %12.2f %10.0f %12.0f %d\n", c, shape, n, s, 1e6 * s / n, kb / 1024, kb * 1024 / n, code}'
   rm -f "$out"
 done
 echo "(inputs and logs in $work)"

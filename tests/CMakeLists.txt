@@ -99,4 +99,4 @@ gtest_discover_tests(onering_cli_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME Package.FindPackageFromASeparateProject
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/data/kitten.xyz)
 set_tests_properties(Package.FindPackageFromASeparateProject PROPERTIES TIMEOUT 600
-                     PASS_REGULAR_EXPRESSION "5210 points, mean confidence")
+                     PASS_REGULAR_EXPRESSION "5210 points, mean confidence.*sphere: 2000 vertices, Euler characteristic 2")

@@ -57,8 +57,8 @@ TEST_P(Repair, ClosedManifoldOfTheTrueGenusCloseToTheTruth) {
 
 INSTANTIATE_TEST_SUITE_P(Solids, Repair,
                          ::testing::Values(Case{"torus", 0}, Case{"genus2", -2}, Case{"two-spheres", 4}),
-                         [](const auto& info) {
-                           std::string n = info.param.name;
+                         [](const auto& tp) {
+                           std::string n = tp.param.name;
                            for (char& ch : n)
                              if (ch == '-') ch = '_';
                            return n;

@@ -82,7 +82,9 @@ TEST(TriangleSoup, VerticesAreTheDistinctPointsInInputOrder) {
   EXPECT_EQ(s.vertex_of[100], s.vertex_of[7]);
   for (std::size_t v = 0; v < s.point_of.size(); ++v) {
     EXPECT_EQ(s.soup.positions[v], p.positions[s.point_of[v]]);
-    if (v > 0) EXPECT_LT(s.point_of[v - 1], s.point_of[v]);
+    if (v > 0) {
+      EXPECT_LT(s.point_of[v - 1], s.point_of[v]);
+    }
   }
 }
 

@@ -109,7 +109,10 @@ Mesh mesh_from_soup(const TriangleSoup& soup, SoupToMeshReport* report) {
     }
     // A complex edge or vertex: the face gets copies of its vertices, as OpenMesh's importer does.
     std::array<Mesh::VertexHandle, 3> c;
-    for (std::size_t i = 0; i < 3; ++i) c[i] = m.add_vertex(m.point(v[i]));
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Mesh::Point copy = m.point(v[i]);  // add_vertex may reallocate the points m.point refers into
+      c[i] = m.add_vertex(copy);
+    }
     r.vertices_duplicated += 3;
     if (m.add_face(c[0], c[1], c[2]).is_valid())
       ++r.faces_added;
