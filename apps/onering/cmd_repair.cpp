@@ -24,11 +24,19 @@ namespace {
 // The report as text, for stdout.
 std::string fmt_report(const RepairReport& r, const std::string& output, double seconds) {
   char buf[1024];
+  char topology[256];
+  if (r.watertight())
+    std::snprintf(topology, sizeof topology, "a watertight mesh");
+  else  // CGAL guarantees a closed 2-manifold; if the written mesh is not one, say so, with its counts
+    std::snprintf(topology, sizeof topology,
+                  "a mesh that is NOT watertight (%zu boundary, %zu non-manifold, %zu inconsistent edges, %zu "
+                  "non-manifold vertices)",
+                  r.boundary_edges, r.non_manifold_edges, r.inconsistent_edges, r.non_manifold_vertices);
   std::snprintf(buf, sizeof buf,
-                "wrote a watertight mesh to %s: %zu vertices, %zu faces, %zu component(s), Euler characteristic %ld, "
+                "wrote %s to %s: %zu vertices, %zu faces, %zu component(s), Euler characteristic %ld, "
                 "genus %ld, %s\nalpha %.4g (%.2f x the spacing %.4g), offset %.4g, %d wrap(s)%s; volume %.4g "
                 "(soup %.4g); %.2f s wrapping, %.2f s in all\n",
-                output.c_str(), r.vertices, r.faces, r.components, r.euler, r.genus,
+                topology, output.c_str(), r.vertices, r.faces, r.components, r.euler, r.genus,
                 r.outward ? "outward" : "NOT outward", r.alpha, r.alpha / r.spacing, r.spacing, r.offset, r.attempts,
                 r.leaked ? " -- WARNING: the wrap still looks leaked (volume far below the soup's); try a larger "
                            "--alpha"
@@ -65,7 +73,10 @@ int run_repair(const RepairOptions& o) {
   if (!o.report.empty()) {
     std::ostringstream json;
     json << "{\"vertices\": " << r.vertices << ", \"faces\": " << r.faces << ", \"components\": " << r.components
-         << ", \"euler\": " << r.euler << ", \"genus\": " << r.genus << ", \"alpha\": " << r.alpha
+         << ", \"euler\": " << r.euler << ", \"genus\": " << r.genus << ", \"boundary_edges\": " << r.boundary_edges
+         << ", \"non_manifold_edges\": " << r.non_manifold_edges << ", \"inconsistent_edges\": " << r.inconsistent_edges
+         << ", \"non_manifold_vertices\": " << r.non_manifold_vertices
+         << ", \"watertight\": " << (r.watertight() ? "true" : "false") << ", \"alpha\": " << r.alpha
          << ", \"offset\": " << r.offset << ", \"spacing\": " << r.spacing << ", \"attempts\": " << r.attempts
          << ", \"leaked\": " << (r.leaked ? "true" : "false") << ", \"outward\": " << (r.outward ? "true" : "false")
          << ", \"volume\": " << r.volume << ", \"soup_volume\": " << r.soup_volume << ", \"wrap_seconds\": " << r.seconds

@@ -46,6 +46,12 @@ TEST_P(Repair, ClosedManifoldOfTheTrueGenusCloseToTheTruth) {
   for (const auto e : wrap.edges()) ASSERT_FALSE(wrap.is_boundary(e));  // closed
   for (const auto v : wrap.vertices()) ASSERT_TRUE(wrap.is_manifold(v));
   EXPECT_FALSE(has_self_intersections(wrap));
+  // The report's counts are the mesh's own (issue 14: a report never claims more than the mesh).
+  EXPECT_EQ(r.vertices, wrap.n_vertices());
+  EXPECT_EQ(r.faces, wrap.n_faces());
+  EXPECT_EQ(r.euler, static_cast<long>(wrap.n_vertices()) - static_cast<long>(wrap.n_edges()) +
+                         static_cast<long>(wrap.n_faces()));
+  EXPECT_TRUE(r.watertight());
   TriangleSoup t;
   t.positions = truth.positions;
   t.faces = truth.faces;

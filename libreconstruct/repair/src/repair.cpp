@@ -149,6 +149,11 @@ Mesh repair_soup(const TriangleSoup& soup, double spacing, const RepairParams& p
             static_cast<long>(wrap.number_of_faces());
   r.genus = (2 * static_cast<long>(r.components) - r.euler) / 2;
   Mesh out = to_mesh(wrap);
+  const SoupTopology t = soup_topology(soup_from_mesh(out));
+  r.boundary_edges = t.boundary_edges;
+  r.non_manifold_edges = t.non_manifold_edges;
+  r.inconsistent_edges = t.inconsistent_edges;
+  r.non_manifold_vertices = t.non_manifold_vertices;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = r;
   return out;

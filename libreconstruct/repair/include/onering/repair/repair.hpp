@@ -45,7 +45,15 @@ struct RepairReport {
   std::size_t vertices = 0, faces = 0, components = 0;
   long euler = 0;                ///< V - E + F
   long genus = 0;                ///< sum over components of (2 - chi) / 2
+  /// The returned mesh's own topology, counted on it (not assumed from CGAL's guarantee):
+  /// boundary, non-manifold and inconsistently oriented edges, non-manifold vertices.
+  std::size_t boundary_edges = 0, non_manifold_edges = 0, inconsistent_edges = 0, non_manifold_vertices = 0;
   double seconds = 0;
+  /// True when the counts above are all zero and the mesh has faces: closed, 2-manifold, oriented.
+  [[nodiscard]] bool watertight() const {
+    return faces > 0 && boundary_edges == 0 && non_manifold_edges == 0 && inconsistent_edges == 0 &&
+           non_manifold_vertices == 0;
+  }
 };
 
 /// Wraps the soup (faces oriented outward, e.g. one_ring_soup of an oriented analysis) with alpha
