@@ -196,7 +196,7 @@ TEST(MeshIo, RejectsBadFilesWithOneLineNamingTheFile) {
   test::write_file(dir / "points.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
   expect_error(dir / "points.off", "no faces");
   test::write_file(dir / "index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  expect_error(dir / "index.off", "face 1: refers to a vertex that does not exist");
+  expect_error(dir / "index.off", "line 6: face vertex '7' is not a vertex number (0..2)");
   test::write_file(dir / "truncated.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n");
   expect_error(dir / "truncated.off", "the header declares 4 vertices but the file ends after 3");
   test::write_file(dir / "nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n");

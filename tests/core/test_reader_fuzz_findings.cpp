@@ -80,5 +80,42 @@ TEST(ReaderFuzzFindings, ObjFaceCornersWithoutAVertexNumberAreRefusedNotAnAbort)
   EXPECT_EQ(io::read_mesh(dir / "ok.obj").faces.size(), 2u);
 }
 
+// fuzz_read_mesh, timeout-e28c2033 (an OFF file whose face count line reads "-1 4/1/1 3/1/1"):
+// OpenMesh's OFF reader took the negative count as a huge unsigned one and filled memory reading a
+// face that never ends. The face lines are now checked first: a refusal naming the line.
+TEST(ReaderFuzzFindings, OffFacesWithABadCountAreRefusedNotReadForever) {
+  test::TempDir dir;
+  const std::string head = "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n";
+  struct Case {
+    const char* face;
+    const char* message;
+  };
+  for (const Case& c : {Case{"-1 4/1/1 3/1/1", "line 7: a face must start with its vertex count, 3..4, not '-1'"},
+                        Case{"x 0 1 2", "line 7: a face must start with its vertex count"},
+                        Case{"2 0 1", "line 7: a face must start with its vertex count, 3..4, not '2'"},
+                        Case{"9 0 1 2", "line 7: a face must start with its vertex count, 3..4, not '9'"},
+                        Case{"4 0 1 2", "line 7: a face of 4 vertices lists 3"},
+                        Case{"3 0 1 4", "line 7: face vertex '4' is not a vertex number (0..3)"},
+                        Case{"3 0 -1 2", "line 7: face vertex '-1'"}}) {
+    test::write_file(dir / "m.off", head + c.face + "\n");
+    try {
+      (void)io::read_mesh(dir / "m.off");
+      ADD_FAILURE() << c.face << ": accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << c.face << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("m.off"), std::string::npos) << e.what();
+    }
+  }
+  // The fuzzer's own input (after its selector byte), NUL bytes and all.
+  const char raw[] =
+      "OFF\n4 1 0\n0 0 0 0 F ascii 1\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0.\0\0\0\0\0\0\0"
+      "0 1 0.50\n1 0 0\n0 1 0.5\n4 0 1 1\x01#0\n \n-1 4/1/1 3/1/1\nf1 4 3\n";
+  test::write_file(dir / "timeout.off", std::string(raw, sizeof raw - 1));
+  EXPECT_THROW((void)io::read_mesh(dir / "timeout.off"), InputError);
+  // Faces with colours after the indices and comments still read.
+  test::write_file(dir / "ok.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n3 0 1 2 255 0 0\n3 1 3 2 # top\n");
+  EXPECT_EQ(io::read_mesh(dir / "ok.off").faces.size(), 2u);
+}
+
 }  // namespace
 }  // namespace onering

@@ -168,26 +168,6 @@ std::optional<FaceCount> declared_faces(const std::filesystem::path& file, const
   return std::nullopt;
 }
 
-// An ASCII OFF file with '#' comments, as text without them (OpenMesh's OFF reader does not skip
-// comments and then reads garbage); std::nullopt for any other file, which OpenMesh reads itself.
-std::optional<std::string> off_without_comments(const std::filesystem::path& file, const std::string& ext) {
-  if (ext != ".off") return std::nullopt;
-  std::ifstream in(file, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.find('#') == std::string::npos) return std::nullopt;
-  const std::size_t eol = text.find('\n');
-  if (text.substr(0, eol).find("BINARY") != std::string::npos) return std::nullopt;
-  std::string out;
-  out.reserve(text.size());
-  bool comment = false;
-  for (const char c : text) {
-    if (c == '#') comment = true;
-    if (c == '\n') comment = false;
-    if (!comment) out.push_back(c);
-  }
-  return out;
-}
-
 // The face lines of an OBJ file, checked before OpenMesh's reader sees them: it asserts (aborts
 // the process) on a face without a vertex number, e.g. "f /1 /2 /3" (found by fuzz_read_mesh).
 // Each corner must be V, V/T, V//N or V/T/N with V a vertex number (1..count, or negative:
@@ -243,6 +223,90 @@ void check_obj_faces(const std::string& name, std::string_view data) {
   }
 }
 
+// An ASCII OFF file as the text OpenMesh's OFF reader reads correctly, after checking its face
+// lines; std::nullopt for a binary OFF (OpenMesh reads it itself). OpenMesh's reader
+//  - takes a negative or unreadable face size as a huge unsigned one and fills memory reading a
+//    face that never ends (found by fuzz_read_mesh: "-1 4/1/1 3/1/1");
+//  - reads the file as a stream of numbers, not lines, so a face colour ("3 0 1 2 255 0 0", which
+//    the OFF format allows) becomes more faces;
+//  - does not skip '#' comments.
+// So each declared face must be a line "n i_1 ... i_n [colour]" with 3 <= n <= the vertex count
+// and every i in 0..V-1, and OpenMesh gets the text without comments, colours and what follows the
+// declared faces.
+std::optional<std::string> checked_off_text(const std::string& name, std::string_view data) {
+  auto is_blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  auto tokens_of = [&](std::string_view line) {
+    std::vector<std::string_view> t;
+    line = line.substr(0, line.find('#'));
+    for (std::size_t i = 0; i < line.size();) {
+      while (i < line.size() && is_blank(line[i])) ++i;
+      const std::size_t start = i;
+      while (i < line.size() && !is_blank(line[i])) ++i;
+      if (i > start) t.push_back(line.substr(start, i - start));
+    }
+    return t;
+  };
+  auto count = [](std::string_view t, std::size_t& v) {
+    const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return ec == std::errc() && p == t.data() + t.size() && !t.empty();
+  };
+  std::size_t vertices = 0, faces = 0, vertex_lines = 0, face_lines = 0;
+  int state = 0;  // 0: keyword, 1: counts, 2: vertices, 3: faces
+  std::size_t line_no = 0;
+  std::string out;
+  out.reserve(data.size());
+  auto put = [&out](const std::vector<std::string_view>& t, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+      out.append(t[k]);
+      out.push_back(k + 1 < n ? ' ' : '\n');
+    }
+  };
+  for (std::size_t pos = 0; pos < data.size() && state < 4;) {
+    const std::size_t nl = std::min(data.find('\n', pos), data.size());
+    const std::string_view line = data.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    const std::vector<std::string_view> t = tokens_of(line);
+    if (t.empty()) continue;
+    if (state == 0) {
+      if (std::find(t.begin(), t.end(), "BINARY") != t.end()) return std::nullopt;  // OpenMesh's binary path
+      if (t.size() >= 3) {  // "OFF nv nf ne" on one line
+        if (!count(t[1], vertices) || !count(t[2], faces)) return std::nullopt;  // the vertex reader refuses these
+        state = 2;
+      } else {
+        state = 1;
+      }
+      put(t, t.size());
+    } else if (state == 1) {
+      if (t.size() < 2 || !count(t[0], vertices) || !count(t[1], faces)) return std::nullopt;
+      state = 2;
+      put(t, t.size());
+    } else if (state == 2) {
+      put(t, t.size());
+      if (++vertex_lines == vertices) state = 3;
+    } else {
+      const std::string at = "line " + std::to_string(line_no) + ": ";
+      std::size_t n = 0;
+      if (!count(t[0], n) || n < 3 || n > vertices)
+        detail::fail(name, at + "a face must start with its vertex count, 3.." + std::to_string(vertices) + ", not '" +
+                               detail::quote_token(t[0]) + "'");
+      if (t.size() < n + 1)
+        detail::fail(name, at + "a face of " + std::to_string(n) + " vertices lists " + std::to_string(t.size() - 1));
+      for (std::size_t k = 1; k <= n; ++k) {
+        std::size_t v = 0;
+        if (!count(t[k], v) || v >= vertices)
+          detail::fail(name, at + "face vertex '" + detail::quote_token(t[k]) + "' is not a vertex number (0.." +
+                                 std::to_string(vertices - 1) + ")");
+      }
+      put(t, n + 1);
+      if (++face_lines == faces) state = 4;
+    }
+    if (state == 2 && vertices == 0) state = 3;
+    if (state == 3 && faces == 0) state = 4;
+  }
+  return out;
+}
+
 }  // namespace
 
 TriangleSoup read_mesh(const std::filesystem::path& file) {
@@ -265,6 +329,8 @@ TriangleSoup read_mesh(const std::filesystem::path& file) {
   // detect. OpenMesh then reads the faces; both must agree on the vertices.
   io::ReadResult exact = io::read_points(file);
   if (ext == ".obj") check_obj_faces(name, detail::load_file(file).view());
+  const std::optional<std::string> off_text =
+      ext == ".off" ? checked_off_text(name, detail::load_file(file).view()) : std::nullopt;
   const std::optional<FaceCount> faces = declared_faces(file, ext);
 
   OmMesh om;
@@ -274,8 +340,8 @@ TriangleSoup read_mesh(const std::filesystem::path& file) {
   {
     onering::detail::OpenMeshMessages capture;
     OpenMesh::IO::Options options;
-    if (std::optional<std::string> text = off_without_comments(file, ext)) {
-      std::istringstream in(*text);
+    if (off_text) {
+      std::istringstream in(*off_text);
       ok = OpenMesh::IO::IOManager().read(in, "off", importer, options);
     } else {
       ok = OpenMesh::IO::IOManager().read(name, importer, options);
