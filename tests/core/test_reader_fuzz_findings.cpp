@@ -112,6 +112,15 @@ TEST(ReaderFuzzFindings, OffFacesWithABadCountAreRefusedNotReadForever) {
       "0 1 0.50\n1 0 0\n0 1 0.5\n4 0 1 1\x01#0\n \n-1 4/1/1 3/1/1\nf1 4 3\n";
   test::write_file(dir / "timeout.off", std::string(raw, sizeof raw - 1));
   EXPECT_THROW((void)io::read_mesh(dir / "timeout.off"), InputError);
+  // fuzz_read_mesh, oom-2ba4f5db: a line of NUL bytes and a comment before the counts. Our vertex
+  // reader took NUL as a separator, this check did not, and OpenMesh got the file to itself and
+  // reserved 6.8 GB. Now NUL separates here too, and a header this check cannot read is refused.
+  const char nul_header[] =
+      "OFF\n\0\0\0\0\0\0\0\0# comment\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n3 0 1 2\n3 1 3 2\n";
+  test::write_file(dir / "nul.off", std::string(nul_header, sizeof nul_header - 1));
+  EXPECT_EQ(io::read_mesh(dir / "nul.off").faces.size(), 2u);
+  test::write_file(dir / "counts.off", "OFF\n4 x 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n3 0 1 2\n");
+  EXPECT_THROW((void)io::read_mesh(dir / "counts.off"), InputError);
   // Faces with colours after the indices and comments still read.
   test::write_file(dir / "ok.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n3 0 1 2 255 0 0\n3 1 3 2 # top\n");
   EXPECT_EQ(io::read_mesh(dir / "ok.off").faces.size(), 2u);

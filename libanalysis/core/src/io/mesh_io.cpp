@@ -234,7 +234,8 @@ void check_obj_faces(const std::string& name, std::string_view data) {
 // and every i in 0..V-1, and OpenMesh gets the text without comments, colours and what follows the
 // declared faces.
 std::optional<std::string> checked_off_text(const std::string& name, std::string_view data) {
-  auto is_blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  // NUL separates tokens, as in our vertex reader (which has accepted the vertices by now).
+  auto is_blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f' || c == '\0'; };
   auto tokens_of = [&](std::string_view line) {
     std::vector<std::string_view> t;
     line = line.substr(0, line.find('#'));
@@ -271,14 +272,17 @@ std::optional<std::string> checked_off_text(const std::string& name, std::string
     if (state == 0) {
       if (std::find(t.begin(), t.end(), "BINARY") != t.end()) return std::nullopt;  // OpenMesh's binary path
       if (t.size() >= 3) {  // "OFF nv nf ne" on one line
-        if (!count(t[1], vertices) || !count(t[2], faces)) return std::nullopt;  // the vertex reader refuses these
+        if (!count(t[1], vertices) || !count(t[2], faces))
+          detail::fail(name, "line " + std::to_string(line_no) + ": cannot read the vertex and face counts");
         state = 2;
       } else {
         state = 1;
       }
       put(t, t.size());
     } else if (state == 1) {
-      if (t.size() < 2 || !count(t[0], vertices) || !count(t[1], faces)) return std::nullopt;
+      // Never hand OpenMesh a header we cannot read: it reserves memory for whatever it parses.
+      if (t.size() < 2 || !count(t[0], vertices) || !count(t[1], faces))
+        detail::fail(name, "line " + std::to_string(line_no) + ": cannot read the vertex and face counts");
       state = 2;
       put(t, t.size());
     } else if (state == 2) {
