@@ -16,16 +16,7 @@
 namespace onering {
 namespace {
 
-PointAnalysis with_rings(const std::vector<std::vector<std::uint32_t>>& rings) {
-  PointAnalysis a;
-  a.resize(rings.size());
-  a.rings.offsets.assign(1, 0);
-  for (const auto& r : rings) {
-    a.rings.indices.insert(a.rings.indices.end(), r.begin(), r.end());
-    a.rings.offsets.push_back(static_cast<std::uint32_t>(a.rings.indices.size()));
-  }
-  return a;
-}
+using test::with_rings;
 
 // Connected components of the points with disk == d, through graph edges.
 std::size_t disk_components(const NeighbourhoodGraph& g, const Hemispheres& h, Disk d) {

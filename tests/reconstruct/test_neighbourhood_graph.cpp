@@ -2,21 +2,14 @@
 
 #include "onering/reconstruct/neighbourhood_graph.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 namespace onering {
 namespace {
 
-PointAnalysis with_rings(const std::vector<std::vector<std::uint32_t>>& rings) {
-  PointAnalysis a;
-  a.resize(rings.size());
-  a.rings.offsets.assign(1, 0);
-  for (const auto& r : rings) {
-    a.rings.indices.insert(a.rings.indices.end(), r.begin(), r.end());
-    a.rings.offsets.push_back(static_cast<std::uint32_t>(a.rings.indices.size()));
-  }
-  return a;
-}
+using test::with_rings;
 
 TEST(NeighbourhoodGraph, SymmetrisesAndMarksMutualEdges) {
   // 0's ring holds 1 and 2; 1's ring holds 0; 2's ring is empty; 3 is isolated.

@@ -10,6 +10,17 @@
 
 namespace onering::test {
 
+PointAnalysis with_rings(const std::vector<std::vector<std::uint32_t>>& rings) {
+  PointAnalysis a;
+  a.resize(rings.size());
+  a.rings.offsets.assign(1, 0);
+  for (const auto& r : rings) {
+    a.rings.indices.insert(a.rings.indices.end(), r.begin(), r.end());
+    a.rings.offsets.push_back(static_cast<std::uint32_t>(a.rings.indices.size()));
+  }
+  return a;
+}
+
 std::vector<Eigen::Vector3d> random_cloud(std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -1,6 +1,8 @@
 #pragma once
 // Shared helpers for the test suite: seeded random clouds, analytic surfaces, temp folders.
 
+#include "onering/analysis/analyze.hpp"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -16,6 +18,10 @@ std::vector<Eigen::Vector3d> random_cloud(std::size_t n, std::uint64_t seed);
 
 /// n points uniform on the sphere of radius r about the origin, seeded (Fibonacci when jitter = 0).
 std::vector<Eigen::Vector3d> sphere_points(std::size_t n, double r, std::uint64_t seed, bool fibonacci = false);
+
+/// An analysis holding only the given one-rings (every other field at its default), for tests of
+/// what is built from the rings: the graph, the disks, the embedding's input check.
+PointAnalysis with_rings(const std::vector<std::vector<std::uint32_t>>& rings);
 
 /// Unit angle between two directions, ignoring sign, in degrees.
 double unoriented_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
