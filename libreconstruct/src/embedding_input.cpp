@@ -79,9 +79,12 @@ void count_handles(const NeighbourhoodGraph& g, std::span<const Eigen::Vector3d>
   r.level_cycles = arcs.size() + 1 - nodes;  // connected: E - V + 1
   if (r.level_cycles == 0) return;
   // A spanning tree by breadth-first search from the start's node; every other arc closes one
-  // cycle. A cycle counts as a handle when, without the arc's two ends' own band components,
-  // it holds min_handle_points points on each side of its turning points, i.e. it is no
-  // component that broke apart for one band and joined again.
+  // cycle. A cycle counts as a handle when it holds min_handle_points points on each side
+  // between its lowest and its highest band: a handle is two branches side by side. The bands at
+  // the two turning points are not counted, because an edge that skips a band closes a cycle of
+  // three bands (levels L, L+1, L+2 each touching the other two) with nothing beside the middle
+  // band: at 1M points on a sphere two such cycles had 4 000-5 000 points in a turning band and
+  // were counted as handles when the turning bands were summed in.
   std::vector<std::uint32_t> off(nodes + 1, 0), adj(2 * arcs.size());
   for (const auto& [u, v] : arcs) ++off[u + 1], ++off[v + 1];
   for (std::size_t k = 0; k < nodes; ++k) off[k + 1] += off[k];
@@ -96,21 +99,38 @@ void count_handles(const NeighbourhoodGraph& g, std::span<const Eigen::Vector3d>
         depth[adj[k]] = depth[queue[q]] + 1;
         queue.push_back(adj[k]);
       }
+  std::vector<std::uint32_t> path_u, path_v;
   for (const auto& [u0, v0] : arcs) {
     if (parent[u0] == v0 || parent[v0] == u0) continue;  // a tree arc
-    // The two branches from the arc's ends up to their common ancestor.
-    std::size_t side_u = 0, side_v = 0;
+    // The cycle: the two tree branches from the arc's ends up to their common ancestor.
+    path_u.clear();
+    path_v.clear();
     std::uint32_t u = u0, v = v0;
     while (u != v) {
       if (depth[u] >= depth[v]) {
-        side_u += size[u];
+        path_u.push_back(u);
         u = parent[u];
       } else {
-        side_v += size[v];
+        path_v.push_back(v);
         v = parent[v];
       }
     }
-    if (std::min(side_u, side_v) >= p.min_handle_points) ++r.handles;
+    // Walk the cycle (ancestor, path_u up to u0, then v0 down path_v) and cut it at its lowest
+    // and its highest band; the points strictly between them on each side are its branches.
+    path_u.push_back(u);
+    std::reverse(path_u.begin(), path_u.end());
+    path_u.insert(path_u.end(), path_v.begin(), path_v.end());
+    const std::vector<std::uint32_t>& cyc = path_u;
+    const std::size_t m = cyc.size();
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t k = 1; k < m; ++k) {
+      if (node_level[cyc[k]] < node_level[cyc[lo]]) lo = k;
+      if (node_level[cyc[k]] > node_level[cyc[hi]]) hi = k;
+    }
+    std::size_t side_a = 0, side_b = 0;
+    for (std::size_t k = (lo + 1) % m; k != hi; k = (k + 1) % m) side_a += size[cyc[k]];
+    for (std::size_t k = (hi + 1) % m; k != lo; k = (k + 1) % m) side_b += size[cyc[k]];
+    if (std::min(side_a, side_b) >= p.min_handle_points) ++r.handles;
   }
 }
 

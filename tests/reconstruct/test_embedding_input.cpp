@@ -8,8 +8,10 @@
 #include "embedding_cases.hpp"
 #include "test_support.hpp"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -76,6 +78,50 @@ TEST(EmbeddingInput, RefusesATorus) {
   EXPECT_EQ(r.handles, 1u);
   EXPECT_NE(r.reason.find("genus"), std::string::npos);
   EXPECT_NE(r.reason.find("onering repair"), std::string::npos);
+}
+
+// The graph plus one undirected edge i ~ j.
+NeighbourhoodGraph with_edge(const NeighbourhoodGraph& g, std::uint32_t i, std::uint32_t j) {
+  NeighbourhoodGraph out;
+  for (std::uint32_t v = 0; v < g.size(); ++v) {
+    std::vector<std::uint32_t> nb(g.neighbours(v).begin(), g.neighbours(v).end());
+    if (v == i) nb.push_back(j);
+    if (v == j) nb.push_back(i);
+    std::sort(nb.begin(), nb.end());
+    for (const std::uint32_t w : nb) out.targets.push_back(w), out.mutual.push_back(0);
+    out.offsets.push_back(static_cast<std::uint32_t>(out.targets.size()));
+  }
+  return out;
+}
+
+// An edge that skips a level band (here one about 2.2 bands long, along the distance's gradient)
+// makes three or four bands meet in a cycle with nothing beside it: no handle. At 1M points on a
+// sphere such cycles showed up on their own, with thousands of points in their turning bands.
+TEST(EmbeddingInput, AnEdgeThatSkipsALevelBandIsNoHandle) {
+  const std::vector<Eigen::Vector3d> pts = test::sphere_points(5000, 1.0, 11);
+  PointSet ps;
+  ps.positions = pts;
+  const PointAnalysis a = test::oriented_analysis(ps);
+  const NeighbourhoodGraph g = neighbourhood_graph(a);
+  const EmbeddingInput plain = check_embedding_input(g, pts, a);
+  ASSERT_EQ(plain.problem, InputProblem::None) << plain.reason;
+  // Two points on the great circle from the start (the level sets' centre), 2.2 bands apart.
+  const Eigen::Vector3d s = pts[plain.start];
+  const Eigen::Vector3d t = s.unitOrthogonal();
+  const double band = EmbeddingInputParams{}.level_width * mean_edge_length(g, pts);
+  auto nearest = [&](double angle) {
+    const Eigen::Vector3d q = std::cos(angle) * s + std::sin(angle) * t;
+    std::uint32_t best = 0;
+    for (std::uint32_t k = 1; k < pts.size(); ++k)
+      if ((pts[k] - q).squaredNorm() < (pts[best] - q).squaredNorm()) best = k;
+    return best;
+  };
+  const std::uint32_t i = nearest(1.0), j = nearest(1.0 + 2.2 * band);
+  ASSERT_GT((pts[i] - pts[j]).norm(), 1.8 * band);
+  const EmbeddingInput r = check_embedding_input(with_edge(g, i, j), pts, a);
+  EXPECT_GT(r.level_cycles, plain.level_cycles) << "the edge closes no cycle of bands: the test is void";
+  EXPECT_EQ(r.problem, InputProblem::None) << r.reason;
+  EXPECT_EQ(r.handles, 0u);
 }
 
 TEST(EmbeddingInput, RingGapOfAHalfDiskRing) {

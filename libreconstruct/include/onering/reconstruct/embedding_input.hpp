@@ -14,8 +14,8 @@
 /// - handles (genus > 0): the level sets of the geodesic distance from one point, cut into
 ///   bands `level_width` mean edge lengths wide, split and merge again. On a genus-0 surface
 ///   the bands' components form a tree (a split never merges again); every independent cycle of
-///   that graph is a handle, counted when both of its branches hold at least
-///   `min_handle_points` points.
+///   that graph is a handle, counted when both of its branches (the bands strictly between the
+///   cycle's lowest and highest band, on either side) hold at least `min_handle_points` points.
 
 #include "onering/analysis/point_analysis.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
