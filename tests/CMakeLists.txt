@@ -22,6 +22,7 @@ add_executable(onering_tests
   analysis/test_shape_models.cpp
   analysis/test_analyze.cpp
   analysis/test_features.cpp
+  analysis/test_noise_refit.cpp  # issue 12
   # evaluation: synthetic suite, baselines, sweeps, mesh cases, metrics, the real-data claim
   evaluation/test_baselines.cpp
   evaluation/test_synthetic.cpp

@@ -17,6 +17,7 @@ struct AnalysedInput {
   io::ReadResult read;
   PointAnalysis analysis;
   std::optional<OrientationResult> orientation;  ///< set by orient_input
+  AnalysisReport report;                         ///< the analysis' counts (noise refit, statuses)
   double read_seconds = 0, analysis_seconds = 0;
 };
 
@@ -27,7 +28,7 @@ AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label);
 void orient_input(AnalysedInput& a, const CommonOptions& common);
 
 /// The analysis summary on stdout: classes, confidence, ring size, statuses, duplicates.
-void print_analysis_summary(const PointAnalysis& a);
+void print_analysis_summary(const PointAnalysis& a, const AnalysisReport* report = nullptr);
 
 /// "N points could not be oriented with confidence" and the components, on stdout.
 void print_orientation_summary(const OrientationResult& o);

@@ -3,6 +3,7 @@
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
 
+#include "method/noise_refit.hpp"
 #include "method/search_state.hpp"
 #include "onering/core/parallel_for.hpp"
 #include "onering/core/rng.hpp"
@@ -34,12 +35,14 @@ struct ThreadState {
     d2.resize(kmax);
     positions.reserve(kmax);
     result.ring.reserve(kmax);
+    nearest.reserve(static_cast<std::size_t>(p.noise_gate_k) + 1);
   }
   method::SearchState search;
   std::vector<std::uint32_t> idx;
   std::vector<double> d2;
   std::vector<Eigen::Vector3d> positions;
   PointResult result;
+  std::vector<Eigen::Vector3d> nearest;  // the point and its nearest neighbours, for the noise gate
   StageTimes times;
 };
 }  // namespace
@@ -106,8 +109,12 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   u.resize(m);
   std::vector<std::uint32_t> ring_flat(m * kn);
   std::vector<std::uint8_t> ring_len(m, 0);
+  std::vector<float> gate_raw(params.noise_refit ? m : 0, 0.0f);
+  const auto gate_k = static_cast<std::size_t>(params.noise_gate_k);
+  // Progress: the per-point analysis, then the noise refit (noise_refit.hpp).
+  const double analysis_share = params.noise_refit ? 0.9 : 1.0;
 
-  parallel_for(m, control, [&](std::size_t i, int thread) {
+  parallel_for(m, part_of(control, 0, analysis_share), [&](std::size_t i, int thread) {
     ThreadState& ts = *state[static_cast<std::size_t>(thread)];
     const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), kn, ts.idx.data(), ts.d2.data());
@@ -116,6 +123,11 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     if (timed) ts.times.knn += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     method::analyse_point(ts.search, merge.unique[i], ts.positions, point_seed(params.seed, merge.first_input[i]),
                           ts.result, timed ? &ts.times : nullptr);
+    if (params.noise_refit && found >= gate_k) {
+      ts.nearest.assign(1, merge.unique[i]);
+      ts.nearest.insert(ts.nearest.end(), ts.positions.begin(), ts.positions.begin() + static_cast<std::ptrdiff_t>(gate_k));
+      gate_raw[i] = static_cast<float>(method::noise_gate_value(ts.nearest, params));
+    }
     const PointResult& r = ts.result;
     u.normals[i] = r.normal;
     u.shape[i] = r.shape;
@@ -130,6 +142,12 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     for (std::size_t j = 0; j < len; ++j)
       ring_flat[i * kn + j] = merge.first_input[ts.idx[static_cast<std::size_t>(r.ring[j])]];
   });
+
+  std::vector<std::uint8_t> refitted(m, 0);
+  method::NoiseRefitReport noise;
+  if (params.noise_refit)
+    noise = method::refit_noisy_normals(index, merge.unique, gate_raw, u.normals, refitted, params,
+                                        part_of(control, analysis_share, 1));
 
   // Scatter to input order; duplicates share their representative's result.
   const std::size_t n = points.size();
@@ -157,6 +175,9 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (report) {
     report->times = {};
     for (const auto& s : state) report->times += s->times;
+    report->noise_refitted = noise.gated;
+    report->noise_scale_k = noise.scale_k;
+    report->noise_gate_median = noise.gate_median;
     report->status_count = {};
     for (PointStatus s : out.status) ++report->status_count[static_cast<std::size_t>(s)];
   }

@@ -46,6 +46,18 @@ void AnalysisParams::validate() const {
   require(k_step > 0 && k_step <= 1, "k_step", "in (0, 1]");
   require(max_retries >= 0, "max_retries", ">= 0");
   require(retry_min_spread >= 0 && retry_min_spread <= 1, "retry_min_spread", "in [0, 1]");
+  require(noise_gate_k >= 7 && noise_gate_k <= 255, "noise_gate_k", "in [7, 255]");
+  require(noise_gate_region >= 0 && noise_gate_region <= 1000, "noise_gate_region", "in [0, 1000]");
+  require(noise_gate_quantile >= 0 && noise_gate_quantile <= 1, "noise_gate_quantile", "in [0, 1]");
+  require(noise_gate_threshold >= 0, "noise_gate_threshold", ">= 0");
+  require(noise_min_share >= 0 && noise_min_share <= 1, "noise_min_share", "in [0, 1]");
+  require(noise_fit_k_min >= 7 && noise_fit_k_min <= noise_fit_k_max && noise_fit_k_max <= 10000,
+          "noise_fit_k_min/noise_fit_k_max", "7 <= noise_fit_k_min <= noise_fit_k_max <= 10000");
+  require(noise_fit_k_step > 1, "noise_fit_k_step", "> 1");
+  require(noise_resolved_ratio > 0, "noise_resolved_ratio", "> 0");
+  require(noise_normal_error > 0, "noise_normal_error", "> 0");
+  require(noise_scale_samples >= 1, "noise_scale_samples", ">= 1");
+  require(noise_bias_factor >= 1, "noise_bias_factor", ">= 1");
   require(confidence_noise_scale > 0, "confidence_noise_scale", "> 0");
   require(confidence_ring_scale > 0, "confidence_ring_scale", "> 0");
 }
@@ -238,6 +250,39 @@ const std::vector<Field>& fields() {
       int_field("max_retries", "6.1", "at most this many retry sizes per point", &AnalysisParams::max_retries),
       real_field("retry_min_spread", "6.1", "a retry's neighbourhood must have variance ratio >= this (not thin)",
                  &AnalysisParams::retry_min_spread),
+      {"noise_refit", "-", "refit the normals of noisy points by a jet over a larger neighbourhood (true/false)",
+       [](const AnalysisParams& p) { return std::string(p.noise_refit ? "true" : "false"); },
+       [](AnalysisParams& p, std::string_view v) {
+         if (v == "true" || v == "1")
+           p.noise_refit = true;
+         else if (v == "false" || v == "0")
+           p.noise_refit = false;
+         else
+           throw ParameterError("parameter noise_refit: '" + std::string(v) + "' is not true or false");
+       }},
+      int_field("noise_gate_k", "-", "neighbours of the noise gate's jet fit (residual / spacing)",
+                &AnalysisParams::noise_gate_k),
+      int_field("noise_gate_region", "-", "the gate pools its value over the point and this many neighbours",
+                &AnalysisParams::noise_gate_region),
+      real_field("noise_gate_quantile", "-", "... taking this quantile", &AnalysisParams::noise_gate_quantile),
+      real_field("noise_gate_threshold", "-", "a point is refitted when its pooled gate value exceeds this",
+                 &AnalysisParams::noise_gate_threshold),
+      real_field("noise_min_share", "-", "no refit unless at least this share of the points is gated",
+                 &AnalysisParams::noise_min_share),
+      int_field("noise_fit_k_min", "-", "smallest jet size of the refit's ladder", &AnalysisParams::noise_fit_k_min),
+      int_field("noise_fit_k_max", "-", "largest jet size of the refit's ladder", &AnalysisParams::noise_fit_k_max),
+      real_field("noise_fit_k_step", "-", "factor between the ladder's sizes", &AnalysisParams::noise_fit_k_step),
+      real_field("noise_resolved_ratio", "-",
+                 "noise amplitude: the residual of the smallest jet with residual / radius <= this",
+                 &AnalysisParams::noise_resolved_ratio),
+      real_field("noise_normal_error", "-",
+                 "refit size: the smallest whose expected normal error from the noise (radians) is <= this",
+                 &AnalysisParams::noise_normal_error),
+      int_field("noise_scale_samples", "-", "gated points that choose the refit size",
+                &AnalysisParams::noise_scale_samples),
+      real_field("noise_bias_factor", "-",
+                 "a refitted point whose residual exceeds this x the cloud's takes a smaller size",
+                 &AnalysisParams::noise_bias_factor),
       real_field("confidence_noise_scale", "-", "confidence = exp(-e_s / this - e_p / confidence_ring_scale)",
                  &AnalysisParams::confidence_noise_scale),
       real_field("confidence_ring_scale", "-", "see confidence_noise_scale", &AnalysisParams::confidence_ring_scale),

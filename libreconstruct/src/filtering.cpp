@@ -34,14 +34,6 @@ Eigen::Vector3d mean_of(std::span<const std::uint32_t> members, const std::vecto
   return members.empty() ? m : Eigen::Vector3d(m / static_cast<double>(members.size()));
 }
 
-// Progress of the whole filter from the progress of one of its parts.
-RunControl part_of(const RunControl& control, double from, double to) {
-  RunControl c;
-  c.threads = control.threads;
-  if (control.progress) c.progress = [=](double f) { return control.progress(from + (to - from) * f); };
-  return c;
-}
-
 }  // namespace
 
 PointSet filter_points(const PointSet& points, PointAnalysis& analysis, const AnalysisParams& ap,

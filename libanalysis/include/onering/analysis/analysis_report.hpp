@@ -25,6 +25,11 @@ struct AnalysisReport {
   StageTimes times;                           ///< filled only when `measure_stages` was set
   bool measure_stages = false;                ///< set before the call to time the stages (costs a few %)
   std::array<std::size_t, 3> status_count{};  ///< points per PointStatus
+  /// The noise refit (params noise_*): distinct points whose normal is a jet's over
+  /// noise_scale_k neighbours (0 and 0 on clean data), and the median gate value over them.
+  std::size_t noise_refitted = 0;
+  int noise_scale_k = 0;
+  double noise_gate_median = 0;
 };
 
 }  // namespace onering

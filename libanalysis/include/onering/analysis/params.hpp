@@ -156,6 +156,38 @@ struct AnalysisParams {
   double confidence_noise_scale = 0.1;
   double confidence_ring_scale = 1.0;
 
+  // --- Noise (issue 12; not in the paper: docs/decisions.md, "Noise") -----------------------------
+  /// Refit the normals of noisy points with a jet over a larger neighbourhood. A one-ring of 5-7
+  /// points cannot average noise that a fit over tens or hundreds of points averages.
+  bool noise_refit = true;
+  int noise_gate_k = 12;  ///< neighbours of the gate's jet fit (residual / spacing)
+  /// The gate pools the values of the point and this many neighbours, so that one point's
+  /// neighbourhood that happens to look noisy (a crease, a thin part) does not open it.
+  int noise_gate_region = 100;
+  double noise_gate_quantile = 0.25;   ///< ... taking this quantile of them
+  /// Gated when the pooled value exceeds this. Measured on the referee's cases: clean variants
+  /// <= 0.017 (99th percentile), noise_low (sigma 0.125% of the diagonal) >= 0.227 (1st); on
+  /// the bundled kitten scan up to 0.146, on 9 points whose one-ring normals the refit made
+  /// worse (docs/decisions.md, "Noise").
+  double noise_gate_threshold = 0.15;
+  /// No refit unless at least this share of the points is gated: scattered gated points are
+  /// creases or anisotropic sampling, not noise.
+  double noise_min_share = 0.01;
+  int noise_fit_k_min = 12;   ///< the ladder of jet sizes: from this ...
+  int noise_fit_k_max = 800;  ///< ... to this (capped by the cloud's size) ...
+  double noise_fit_k_step = 1.189207115002721;  ///< ... by this factor (2^(1/4))
+  /// The noise amplitude is the residual of the smallest jet whose residual is at most this
+  /// fraction of its radius (smaller jets follow the noise).
+  double noise_resolved_ratio = 0.25;
+  /// The cloud's jet size: the smallest of the ladder whose expected normal error from the
+  /// noise, 2 sigma / (r sqrt(k)) radians, is at most this.
+  double noise_normal_error = 0.04;
+  int noise_scale_samples = 2000;  ///< gated points (evenly spread by index) that choose the size
+  /// A point whose fit at the cloud's size leaves a residual above this times the cloud's median
+  /// residual there (a crease or tight bend: bias, not noise) takes the largest smaller size of
+  /// the ladder that does not, or the smallest size.
+  double noise_bias_factor = 1.5;
+
   // --- Randomness (section 4.2 importance sampling) ----------------------------------------------
   /// The generator of point i is seeded from (seed, i): results do not depend on thread count.
   std::uint64_t seed = 0x6f6e6572696e67ULL;

@@ -15,6 +15,15 @@ struct RunControl {
   std::function<bool(double fraction)> progress;
 };
 
+/// The control of one part of a longer computation: its progress f in [0, 1] is reported as
+/// from + (to - from) f of the whole, and a cancellation of the whole stops the part.
+inline RunControl part_of(const RunControl& control, double from, double to) {
+  RunControl c;
+  c.threads = control.threads;
+  if (control.progress) c.progress = [=](double f) { return control.progress(from + (to - from) * f); };
+  return c;
+}
+
 /// Thrown when RunControl::progress asked to stop.
 class Cancelled : public std::exception {
  public:

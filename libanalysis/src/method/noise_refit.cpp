@@ -1,0 +1,259 @@
+// Normals under noise: the gate, the cloud's jet size, the refit (noise_refit.hpp).
+
+#include "noise_refit.hpp"
+
+#include "onering/core/parallel_for.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+
+namespace onering::method {
+
+namespace {
+
+// The ladder of jet sizes, each at most `cap` (the neighbours a point has).
+std::vector<int> jet_ladder(const AnalysisParams& p, std::size_t cap) {
+  std::vector<int> ladder;
+  for (double k = p.noise_fit_k_min; k <= p.noise_fit_k_max + 1e-9; k *= p.noise_fit_k_step) {
+    const int ki = static_cast<int>(std::lround(k));
+    if (static_cast<std::size_t>(ki) > cap) break;
+    if (ladder.empty() || ki > ladder.back()) ladder.push_back(ki);
+  }
+  return ladder;
+}
+
+struct Buffers {
+  std::vector<std::uint32_t> idx;
+  std::vector<double> d2;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<float> values;
+  explicit Buffers(std::size_t k) : idx(k), d2(k), pts(k + 1), values(k + 1) {}
+};
+
+// pts[0] = point i, then its `found` nearest neighbours (nearest first).
+std::size_t gather(const KnnIndex& index, std::span<const Eigen::Vector3d> points, std::uint32_t i, std::size_t k,
+                   Buffers& b) {
+  const std::size_t found = index.neighbours_of(i, k, b.idx.data(), b.d2.data());
+  b.pts[0] = points[i];
+  for (std::size_t j = 0; j < found; ++j) b.pts[j + 1] = points[b.idx[j]];
+  return found;
+}
+
+}  // namespace
+
+JetFit fit_jet(std::span<const Eigen::Vector3d> pts) {
+  JetFit out;
+  const std::size_t n = pts.size();
+  if (n < 7) return out;
+  // The frame: PCA of the neighbourhood; its smallest axis is the height direction.
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : pts) c += q;
+  c /= static_cast<double>(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& q : pts) cov.noalias() += (q - c) * (q - c).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d ev = es.eigenvalues();
+  // Coincident or collinear points: no surface to fit (the caller keeps its normal).
+  if (!(ev[2] > 0) || !(ev[1] > 1e-12 * ev[2])) return out;
+  const Eigen::Vector3d nz = es.eigenvectors().col(0), u = es.eigenvectors().col(2), v = es.eigenvectors().col(1);
+  // Heights over the point's own position; x and y scaled to unit RMS so that the normal
+  // equations are well conditioned at any coordinate scale.
+  double s2 = 0;
+  for (const Eigen::Vector3d& q : pts) {
+    const Eigen::Vector3d r = q - pts[0];
+    s2 += r.dot(u) * r.dot(u) + r.dot(v) * r.dot(v);
+  }
+  const double sc = std::sqrt(s2 / static_cast<double>(n));
+  if (!(sc > 0)) return out;
+  Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> atz = Eigen::Matrix<double, 6, 1>::Zero();
+  auto row = [&](const Eigen::Vector3d& q, double& z) {
+    const Eigen::Vector3d r = q - pts[0];
+    const double x = r.dot(u) / sc, y = r.dot(v) / sc;
+    z = r.dot(nz);
+    Eigen::Matrix<double, 6, 1> a;
+    a << x * x, x * y, y * y, x, y, 1.0;
+    return a;
+  };
+  for (const Eigen::Vector3d& q : pts) {
+    double z = 0;
+    const Eigen::Matrix<double, 6, 1> a = row(q, z);
+    ata.noalias() += a * a.transpose();
+    atz.noalias() += a * z;
+  }
+  ata.diagonal().array() += 1e-12 * (ata.trace() + 1.0);  // a flat or regular lattice stays solvable
+  const Eigen::Matrix<double, 6, 1> coef = ata.ldlt().solve(atz);
+  if (!coef.allFinite()) return out;
+  double ssr = 0;
+  for (const Eigen::Vector3d& q : pts) {
+    double z = 0;
+    const Eigen::Matrix<double, 6, 1> a = row(q, z);
+    const double e = z - a.dot(coef);
+    ssr += e * e;
+  }
+  const Eigen::Vector3d g = nz - (coef[3] / sc) * u - (coef[4] / sc) * v;
+  const double len = g.norm();
+  if (!(len > 0) || !std::isfinite(len)) return out;
+  out.normal = g / len;
+  out.residual = std::sqrt(ssr / static_cast<double>(n - 6));
+  out.ok = true;
+  return out;
+}
+
+double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const AnalysisParams& p) {
+  constexpr std::size_t kSpacing = 6;  // the spacing: mean distance to the 6 nearest, a hexagon's ring
+  const auto k = static_cast<std::size_t>(p.noise_gate_k);
+  if (nearest.size() < k + 1 || nearest.size() < kSpacing + 1) return 0;
+  double h = 0;
+  for (std::size_t j = 1; j <= kSpacing; ++j) h += (nearest[j] - nearest[0]).norm();
+  h /= kSpacing;
+  if (!(h > 0)) return 0;
+  const JetFit f = fit_jet(nearest.first(k + 1));
+  return f.ok ? f.residual / h : 0.0;
+}
+
+NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
+                                     std::span<const float> gate_raw, std::span<Eigen::Vector3d> normals,
+                                     std::span<std::uint8_t> refitted, const AnalysisParams& p,
+                                     const RunControl& control) {
+  NoiseRefitReport rep;
+  const std::size_t m = points.size();
+  if (!p.noise_refit || m < 8) return rep;
+  const std::vector<int> ladder = jet_ladder(p, m - 1);
+  if (ladder.empty()) return rep;
+  const int threads = thread_count(control);
+  const auto region = std::min(static_cast<std::size_t>(p.noise_gate_region), m - 1);
+  const auto kmax = static_cast<std::size_t>(ladder.back());
+  std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
+  for (auto& b : buf) b = std::make_unique<Buffers>(std::max(region, kmax));
+
+  // 1. The gate: a quantile of the gate values of the point and its region.
+  std::vector<std::uint8_t> gated(m, 0);
+  parallel_for(m, part_of(control, 0.0, 0.2), [&](std::size_t i, int t) {
+    // A point whose own value is under half the threshold is not looked at: in a noisy cloud
+    // that is a chi-square tail of about 1e-4 (7 degrees of freedom at a quarter of the noise),
+    // and on clean data it spares almost every point the region's neighbour query.
+    constexpr float kCandidate = 0.5f;  // of the threshold
+    if (gate_raw[i] <= kCandidate * static_cast<float>(p.noise_gate_threshold)) return;
+    Buffers& b = *buf[static_cast<std::size_t>(t)];
+    const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), region, b.idx.data(), b.d2.data());
+    b.values[0] = gate_raw[i];
+    for (std::size_t j = 0; j < found; ++j) b.values[j + 1] = gate_raw[b.idx[j]];
+    const auto nth = static_cast<std::size_t>(std::floor(p.noise_gate_quantile * static_cast<double>(found)));
+    std::nth_element(b.values.begin(), b.values.begin() + static_cast<std::ptrdiff_t>(nth),
+                     b.values.begin() + static_cast<std::ptrdiff_t>(found + 1));
+    gated[i] = b.values[nth] > p.noise_gate_threshold;
+  });
+  std::vector<std::uint32_t> members;
+  for (std::size_t i = 0; i < m; ++i)
+    if (gated[i]) members.push_back(static_cast<std::uint32_t>(i));
+  // A few scattered gated points are geometry the gate mistakes for noise (creases, anisotropic
+  // mesh vertices: 11 of fandisk's 6 475 vertices); noise covers regions.
+  if (members.empty() || static_cast<double>(members.size()) < p.noise_min_share * static_cast<double>(m)) return rep;
+  rep.gated = members.size();
+  {
+    std::vector<float> g;
+    g.reserve(members.size());
+    for (const std::uint32_t i : members) g.push_back(gate_raw[i]);
+    std::nth_element(g.begin(), g.begin() + static_cast<std::ptrdiff_t>(g.size() / 2), g.end());
+    rep.gate_median = g[g.size() / 2];
+  }
+
+  // 2. The cloud's jet size, from evenly spread gated points: residual over radius per size.
+  const std::size_t samples = std::min(members.size(), static_cast<std::size_t>(p.noise_scale_samples));
+  const std::size_t L = ladder.size();
+  std::vector<double> ratio(samples * L, std::numeric_limits<double>::quiet_NaN()), residual(samples * L, 0.0);
+  parallel_for(samples, part_of(control, 0.2, 0.5), [&](std::size_t s, int t) {
+    Buffers& b = *buf[static_cast<std::size_t>(t)];
+    const std::uint32_t i = members[s * members.size() / samples];
+    const std::size_t found = gather(index, points, i, kmax, b);
+    for (std::size_t l = 0; l < L; ++l) {
+      const auto k = static_cast<std::size_t>(ladder[l]);
+      if (k > found) break;
+      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1));
+      const double radius = std::sqrt(b.d2[k - 1]);
+      if (f.ok && radius > 0) ratio[s * L + l] = f.residual / radius, residual[s * L + l] = f.residual;
+    }
+  });
+  // Medians over the samples, per size: residual / radius, residual, radius.
+  std::vector<double> med_ratio(L, std::numeric_limits<double>::infinity()), med_residual(L, 0.0),
+      med_radius(L, 0.0), col;
+  col.reserve(samples);
+  auto median_of = [&](std::size_t l, auto value) {
+    col.clear();
+    for (std::size_t s = 0; s < samples; ++s)
+      if (std::isfinite(ratio[s * L + l])) col.push_back(value(s * L + l));
+    if (col.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::nth_element(col.begin(), col.begin() + static_cast<std::ptrdiff_t>(col.size() / 2), col.end());
+    return col[col.size() / 2];
+  };
+  for (std::size_t l = 0; l < L; ++l) {
+    med_ratio[l] = median_of(l, [&](std::size_t x) { return ratio[x]; });
+    med_residual[l] = median_of(l, [&](std::size_t x) { return residual[x]; });
+    med_radius[l] = median_of(l, [&](std::size_t x) { return residual[x] / ratio[x]; });
+  }
+  // The noise amplitude: the residual at the smallest size whose fit resolves the noise (a
+  // residual under noise_resolved_ratio of the radius). Smaller fits follow the noise and
+  // leave less than its amplitude; larger ones add the surface's own curvature.
+  std::size_t resolved = L - 1;
+  for (std::size_t l = 0; l < L; ++l)
+    if (med_ratio[l] <= p.noise_resolved_ratio) {
+      resolved = l;
+      break;
+    }
+  const double sigma = med_residual[resolved];
+  if (!std::isfinite(sigma) || !(sigma > 0)) return rep;  // no size could be fitted: keep every normal
+  // The cloud's size: the smallest whose expected normal error from the noise, the slope error
+  // 2 sigma / (r sqrt(k)) of a least-squares plane over k points in a disk of radius r, is at
+  // most noise_normal_error; the largest size when none is.
+  std::size_t chosen = L - 1;
+  for (std::size_t l = 0; l < L; ++l)
+    if (med_radius[l] > 0 && 2 * sigma / (med_radius[l] * std::sqrt(static_cast<double>(ladder[l]))) <= p.noise_normal_error) {
+      chosen = l;
+      break;
+    }
+  if (std::getenv("ONERING_DEBUG_NOISE")) {
+    for (std::size_t l = 0; l < L; ++l)
+      std::fprintf(stderr, "k %d ratio %.4f residual %.6g radius %.6g\n", ladder[l], med_ratio[l], med_residual[l], med_radius[l]);
+    std::fprintf(stderr, "sigma %.6g (k %d), chosen k %d\n", sigma, ladder[resolved], ladder[chosen]);
+  }
+  rep.scale_k = ladder[chosen];
+  rep.noise_sigma = sigma;
+
+  // Where a point's own fit at the cloud's size leaves much more than the cloud's median
+  // residual there (a crease or a tight bend inside its neighbourhood: bias, not noise), the
+  // point takes the largest smaller size whose fit is within noise_bias_factor of it.
+  const double allowed = p.noise_bias_factor * med_residual[chosen];
+
+  // 3. The refit, keeping each normal's side.
+  const auto k_cloud = static_cast<std::size_t>(rep.scale_k);
+  std::vector<std::uint8_t> smaller(members.size(), 0);
+  parallel_for(members.size(), part_of(control, 0.5, 1.0), [&](std::size_t s, int t) {
+    Buffers& b = *buf[static_cast<std::size_t>(t)];
+    const std::uint32_t i = members[s];
+    const std::size_t found = gather(index, points, i, k_cloud, b);
+    JetFit best;
+    for (std::size_t l = chosen + 1; l-- > 0;) {
+      const std::size_t k = std::min(static_cast<std::size_t>(ladder[l]), found);
+      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1));
+      if (!f.ok) continue;
+      best = f;  // the smallest size is the last resort
+      if (f.residual <= allowed) break;
+      smaller[s] = 1;
+    }
+    if (!best.ok) return;
+    normals[i] = best.normal.dot(normals[i]) < 0 ? Eigen::Vector3d(-best.normal) : best.normal;
+    refitted[i] = 1;
+  });
+  for (const std::uint8_t x : smaller) rep.smaller_scale += x;
+  return rep;
+}
+
+}  // namespace onering::method

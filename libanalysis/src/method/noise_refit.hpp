@@ -1,0 +1,57 @@
+#pragma once
+// Normals under noise (issue 12): where the points are noisy, a one-ring of 5-7 points cannot
+// average the noise that a fit over tens or hundreds of points averages. This stage finds the
+// noisy points and refits their normals with a jet (a quadric height field in the PCA frame)
+// over a neighbourhood size chosen from the data. Clean points are not touched: on clean data
+// the analysis' results are the same bytes as without this stage (docs/decisions.md, "Noise").
+
+#include "onering/analysis/params.hpp"
+#include "onering/core/knn_index.hpp"
+#include "onering/core/run_control.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace onering::method {
+
+/// A jet fit of one neighbourhood: the point and its nearest neighbours, nearest first.
+struct JetFit {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit normal of the fitted height field at the point
+  double residual = 0;  ///< unbiased RMS height residual, sqrt(SSR / (n - 6))
+  bool ok = false;      ///< false for fewer than 7 points or a degenerate (collinear, coincident) set
+};
+
+/// Fits z = a x^2 + b xy + c y^2 + d x + e y + f in the PCA frame of `pts` (pts[0] = the point).
+JetFit fit_jet(std::span<const Eigen::Vector3d> pts);
+
+/// The gate statistic of one point: the jet residual over the point and its `gate_k` nearest
+/// neighbours, divided by the point spacing (the mean distance to the 6 nearest). About 0.01 on
+/// clean samples of smooth or sharp surfaces, 0.2 and above once the noise is a fifth of the
+/// spacing. `nearest` holds the point and at least gate_k neighbours, nearest first.
+double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const AnalysisParams& p);
+
+/// What the stage did, for the report.
+struct NoiseRefitReport {
+  std::size_t gated = 0;   ///< points refitted
+  int scale_k = 0;         ///< neighbours of their jet fits (0 when none was gated)
+  double gate_median = 0;  ///< median gate value over the gated points
+  double noise_sigma = 0;  ///< the noise amplitude found (length units)
+  std::size_t smaller_scale = 0;  ///< gated points fitted at a smaller size (bias at the cloud's size)
+};
+
+/// Refits the normals of the points whose neighbourhood is noisy (see params noise_*):
+/// `gate_raw` holds noise_gate_value for every point; normals of gated points are replaced by
+/// jet normals at one neighbourhood size chosen for the whole cloud from its noise amplitude
+/// (the smallest size of the ladder noise_fit_k_min..noise_fit_k_max whose expected normal
+/// error from the noise is at most noise_normal_error), smaller where that size's fit shows
+/// bias, with the sign of the normal they replace. Deterministic for any thread count.
+NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
+                                     std::span<const float> gate_raw, std::span<Eigen::Vector3d> normals,
+                                     std::span<std::uint8_t> refitted, const AnalysisParams& p,
+                                     const RunControl& control);
+
+}  // namespace onering::method

@@ -1,0 +1,134 @@
+// Issue 12: the noise refit. Clean clouds are not touched; noisy ones get jet normals over a
+// neighbourhood size the cloud's noise chooses, which beat the one-ring normals there.
+
+#include "onering/analysis/analyze.hpp"
+#include "onering/core/error.hpp"
+#include "onering/core/rng.hpp"
+
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace onering {
+namespace {
+
+// n points on the unit sphere, moved along the radius by Gaussian noise of sigma.
+PointSet noisy_sphere(std::size_t n, double sigma, std::uint64_t seed) {
+  PointSet ps;
+  ps.positions = test::sphere_points(n, 1.0, seed);
+  std::mt19937_64 rng(seed + 1);
+  std::normal_distribution<double> g(0.0, sigma);
+  for (Eigen::Vector3d& p : ps.positions) p *= 1.0 + g(rng);
+  return ps;
+}
+
+double rms_error_deg(const PointSet& ps, const PointAnalysis& a) {
+  double s = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double e = test::unoriented_angle_deg(a.normals[i], ps.positions[i]);
+    s += e * e;
+  }
+  return std::sqrt(s / static_cast<double>(ps.size()));
+}
+
+TEST(NoiseRefit, LeavesACleanCloudAlone) {
+  const PointSet ps = noisy_sphere(8000, 0.0, 3);
+  AnalysisParams off;
+  off.noise_refit = false;
+  AnalysisReport report;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(ps, off);
+  EXPECT_EQ(report.noise_refitted, 0u);
+  EXPECT_EQ(report.noise_scale_k, 0);
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(with.normals[i], without.normals[i]) << i;
+}
+
+TEST(NoiseRefit, NoisyCloudGetsBetterNormalsAtALargerSize) {
+  // Spacing of 8 000 points on the unit sphere: about sqrt(4 pi / 8000) = 0.04; sigma is a
+  // third of it, the referee's noise_low is about that.
+  const PointSet ps = noisy_sphere(8000, 0.013, 5);
+  AnalysisParams off;
+  off.noise_refit = false;
+  AnalysisReport report;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(ps, off);
+  EXPECT_GT(report.noise_refitted, ps.size() * 9 / 10);
+  EXPECT_GT(report.noise_scale_k, AnalysisParams{}.k) << "a jet over no more points than the one-ring's";
+  const double before = rms_error_deg(ps, without), after = rms_error_deg(ps, with);
+  EXPECT_LT(after, 0.6 * before) << "one-ring " << before << " deg, refit " << after << " deg";
+  // The refit keeps each normal on the side the analysis chose.
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_GE(with.normals[i].dot(without.normals[i]), 0.0) << i;
+}
+
+TEST(NoiseRefit, StrongerNoiseTakesALargerSize) {
+  AnalysisReport low, high;
+  analyze(noisy_sphere(8000, 0.013, 7), AnalysisParams{}, {}, &low);
+  analyze(noisy_sphere(8000, 0.04, 7), AnalysisParams{}, {}, &high);
+  ASSERT_GT(low.noise_scale_k, 0);
+  EXPECT_GT(high.noise_scale_k, low.noise_scale_k);
+}
+
+TEST(NoiseRefit, SameNormalsOnOneAndTwoThreads) {
+  const PointSet ps = noisy_sphere(4000, 0.02, 9);
+  RunControl one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const PointAnalysis a = analyze(ps, AnalysisParams{}, one), b = analyze(ps, AnalysisParams{}, two);
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(a.normals[i], b.normals[i]) << i;
+}
+
+TEST(NoiseRefit, HalfANoisyCloudIsRefittedAndTheCleanHalfIsNot) {
+  // The gate is per point: a sphere noisy above the equator only.
+  PointSet ps = noisy_sphere(8000, 0.0, 11);
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> g(0.0, 0.015);
+  for (Eigen::Vector3d& p : ps.positions)
+    if (p.z() > 0.1) p *= 1.0 + g(rng);
+  AnalysisParams off;
+  off.noise_refit = false;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}), without = analyze(ps, off);
+  std::size_t changed_north = 0, north = 0, changed_south = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const bool changed = with.normals[i] != without.normals[i];
+    if (ps.positions[i].z() > 0.3) ++north, changed_north += changed;
+    if (ps.positions[i].z() < -0.3) changed_south += changed;
+  }
+  EXPECT_GT(changed_north, north * 9 / 10);
+  EXPECT_EQ(changed_south, 0u);
+}
+
+TEST(NoiseRefit, DegenerateNoisyInputsGiveFiniteNormals) {
+  // Collinear points with noise across the line and a few exact duplicates: no NaN.
+  PointSet ps;
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> g(0.0, 0.01);
+  for (int i = 0; i < 400; ++i) ps.positions.emplace_back(i * 0.01, g(rng), g(rng));
+  for (int i = 0; i < 20; ++i) ps.positions.push_back(ps.positions[static_cast<std::size_t>(i)]);
+  const PointAnalysis a = analyze(ps, AnalysisParams{});
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ASSERT_TRUE(a.normals[i].allFinite()) << i;
+    ASSERT_NEAR(a.normals[i].norm(), 1.0, 1e-9) << i;
+  }
+}
+
+TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
+  AnalysisParams p;
+  set_param(p, "noise_refit", "false");
+  EXPECT_FALSE(p.noise_refit);
+  set_param(p, "noise_normal_error", "0.05");
+  EXPECT_DOUBLE_EQ(p.noise_normal_error, 0.05);
+  EXPECT_THROW(set_param(p, "noise_refit", "maybe"), ParameterError);
+  p = {};
+  p.noise_fit_k_step = 1.0;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.noise_fit_k_min = 50;
+  p.noise_fit_k_max = 20;
+  EXPECT_THROW(p.validate(), ParameterError);
+}
+
+}  // namespace
+}  // namespace onering
