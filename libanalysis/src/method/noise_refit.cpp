@@ -9,8 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <memory>
 
@@ -219,11 +217,6 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
       chosen = l;
       break;
     }
-  if (std::getenv("ONERING_DEBUG_NOISE")) {
-    for (std::size_t l = 0; l < L; ++l)
-      std::fprintf(stderr, "k %d ratio %.4f residual %.6g radius %.6g\n", ladder[l], med_ratio[l], med_residual[l], med_radius[l]);
-    std::fprintf(stderr, "sigma %.6g (k %d), chosen k %d\n", sigma, ladder[resolved], ladder[chosen]);
-  }
   rep.scale_k = ladder[chosen];
   rep.noise_sigma = sigma;
 
