@@ -54,6 +54,7 @@ void AnalysisParams::validate() const {
   require(noise_fit_k_min >= 7 && noise_fit_k_min <= noise_fit_k_max && noise_fit_k_max <= 10000,
           "noise_fit_k_min/noise_fit_k_max", "7 <= noise_fit_k_min <= noise_fit_k_max <= 10000");
   require(noise_fit_k_step > 1, "noise_fit_k_step", "> 1");
+  require(noise_fit_max_share > 0 && noise_fit_max_share <= 1, "noise_fit_max_share", "in (0, 1]");
   require(noise_resolved_ratio > 0, "noise_resolved_ratio", "> 0");
   require(noise_normal_error > 0, "noise_normal_error", "> 0");
   require(noise_scale_samples >= 1, "noise_scale_samples", ">= 1");
@@ -272,6 +273,8 @@ const std::vector<Field>& fields() {
       int_field("noise_fit_k_min", "-", "smallest jet size of the refit's ladder", &AnalysisParams::noise_fit_k_min),
       int_field("noise_fit_k_max", "-", "largest jet size of the refit's ladder", &AnalysisParams::noise_fit_k_max),
       real_field("noise_fit_k_step", "-", "factor between the ladder's sizes", &AnalysisParams::noise_fit_k_step),
+      real_field("noise_fit_max_share", "-", "the ladder's sizes are at most this share of the cloud's points",
+                 &AnalysisParams::noise_fit_max_share),
       real_field("noise_resolved_ratio", "-",
                  "noise amplitude: the residual of the smallest jet with residual / radius <= this",
                  &AnalysisParams::noise_resolved_ratio),

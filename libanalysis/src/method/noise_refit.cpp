@@ -124,7 +124,11 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   NoiseRefitReport rep;
   const std::size_t m = points.size();
   if (!p.noise_refit || m < 8) return rep;
-  const std::vector<int> ladder = jet_ladder(p, m - 1);
+  // A jet over more than noise_fit_max_share of the cloud is no longer local (and on a small
+  // cloud of pure 3-D noise the sizes up to noise_fit_k_max would cost the most for nothing).
+  const auto cap = std::min(m - 1, static_cast<std::size_t>(std::max(
+                                       static_cast<double>(p.noise_fit_k_min), p.noise_fit_max_share * static_cast<double>(m))));
+  const std::vector<int> ladder = jet_ladder(p, cap);
   if (ladder.empty()) return rep;
   const int threads = thread_count(control);
   const auto region = std::min(static_cast<std::size_t>(p.noise_gate_region), m - 1);

@@ -176,6 +176,7 @@ struct AnalysisParams {
   int noise_fit_k_min = 12;   ///< the ladder of jet sizes: from this ...
   int noise_fit_k_max = 800;  ///< ... to this (capped by the cloud's size) ...
   double noise_fit_k_step = 1.189207115002721;  ///< ... by this factor (2^(1/4))
+  double noise_fit_max_share = 0.05;  ///< ... and at most this share of the cloud's points
   /// The noise amplitude is the residual of the smallest jet whose residual is at most this
   /// fraction of its radius (smaller jets follow the noise).
   double noise_resolved_ratio = 0.25;
