@@ -19,9 +19,8 @@ AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label) {
   a.read_seconds = seconds_since(start);
   check_interrupt();
   Progress progress(label, o.common.quiet);
-  a.analysis =
-      with_file_context(o.input, [&] { return analyze(a.read.points, o.params, progress.control(o.common.threads), &a.report);
-  });
+  a.analysis = with_file_context(
+      o.input, [&] { return analyze(a.read.points, o.params, progress.control(o.common.threads), &a.report); });
   a.analysis_seconds = seconds_since(start) - a.read_seconds;
   return a;
 }
@@ -33,7 +32,7 @@ void orient_input(AnalysedInput& a, const CommonOptions& common) {
   check_interrupt();
 }
 
-void print_analysis_summary(const PointAnalysis& result, const AnalysisReport* report) {
+void print_analysis_summary(const PointAnalysis& result, const AnalysisReport& report) {
   const std::size_t n = result.size();
   std::array<std::size_t, kShapeClassCount> per_class{};
   std::array<std::size_t, 3> per_status{};
@@ -55,9 +54,9 @@ void print_analysis_summary(const PointAnalysis& result, const AnalysisReport* r
   if (per_status[2] > 0) std::printf(", %zu degenerate neighbourhoods", per_status[2]);
   if (result.duplicates_merged > 0) std::printf(", %zu exact duplicates merged", result.duplicates_merged);
   std::printf("\n");
-  if (report && report->noise_refitted > 0)
+  if (report.noise_refitted > 0)
     std::printf("noise: %zu distinct points refitted by a jet over %d neighbours (median gate %.3f)\n",
-                report->noise_refitted, report->noise_scale_k, report->noise_gate_median);
+                report.noise_refitted, report.noise_scale_k, report.noise_gate_median);
 }
 
 void print_orientation_summary(const OrientationResult& o) {

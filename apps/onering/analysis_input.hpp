@@ -27,8 +27,8 @@ AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label);
 /// Orients the analysis' normals outward (progress line "orient") and writes them into it.
 void orient_input(AnalysedInput& a, const CommonOptions& common);
 
-/// The analysis summary on stdout: classes, confidence, ring size, statuses, duplicates.
-void print_analysis_summary(const PointAnalysis& a, const AnalysisReport* report = nullptr);
+/// The analysis summary on stdout: classes, confidence, ring size, statuses, duplicates, the noise refit.
+void print_analysis_summary(const PointAnalysis& a, const AnalysisReport& report);
 
 /// "N points could not be oriented with confidence" and the components, on stdout.
 void print_orientation_summary(const OrientationResult& o);

@@ -28,7 +28,7 @@ int run_analyze(const AnalyzeOptions& o) {
   const double secs = seconds_since(start);
   std::printf("wrote %zu points to %s (%s PLY)\n", n, o.output.string().c_str(), o.ascii ? "ascii" : "binary");
   if (!o.rings.empty()) std::printf("wrote their one-rings to %s\n", o.rings.string().c_str());
-  print_analysis_summary(in.analysis, &in.report);
+  print_analysis_summary(in.analysis, in.report);
   if (in.orientation) print_orientation_summary(*in.orientation);
   std::printf("%.2f s (%s points/s, including reading and writing)\n", secs,
               rate_text(static_cast<double>(n) / secs).c_str());

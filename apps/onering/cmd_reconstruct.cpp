@@ -55,7 +55,7 @@ int run_reconstruct(const ReconstructOptions& o) {
   if (!o.sphere.empty()) std::printf(", its sphere to %s", o.sphere.string().c_str());
   if (!o.report.empty()) std::printf(", the report to %s", o.report.string().c_str());
   std::printf("\n");
-  print_analysis_summary(in.analysis);
+  print_analysis_summary(in.analysis, in.report);
   if (in.orientation) print_orientation_summary(*in.orientation);
   print_embedding_report(s.report);
   std::printf("%.2f s in all (read %.2f s, analysis %.2f s, orientation %.2f s, reconstruction %.2f s)\n", total,

@@ -37,7 +37,7 @@ int run_smooth(const SmoothOptions& o) {
               o.filter.reanalyse_every, o.filter.shrink_compensation, report.fixed_points,
               report.mean_motion.empty() ? 0.0 : report.mean_motion.front(),
               report.mean_motion.empty() ? 0.0 : report.mean_motion.back());
-  print_analysis_summary(in.analysis, &in.report);
+  print_analysis_summary(in.analysis, in.report);
   std::printf("%.2f s (%zu analyses)\n", seconds_since(start), report.analyses + 1);
   return kOk;
 }

@@ -143,10 +143,9 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
       ring_flat[i * kn + j] = merge.first_input[ts.idx[static_cast<std::size_t>(r.ring[j])]];
   });
 
-  std::vector<std::uint8_t> refitted(m, 0);
   method::NoiseRefitReport noise;
   if (params.noise_refit)
-    noise = method::refit_noisy_normals(index, merge.unique, gate_raw, u.normals, refitted, params,
+    noise = method::refit_noisy_normals(index, merge.unique, gate_raw, u.normals, params,
                                         part_of(control, analysis_share, 1));
 
   // Scatter to input order; duplicates share their representative's result.
@@ -175,7 +174,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (report) {
     report->times = {};
     for (const auto& s : state) report->times += s->times;
-    report->noise_refitted = noise.gated;
+    report->noise_refitted = noise.refitted;
     report->noise_scale_k = noise.scale_k;
     report->noise_gate_median = noise.gate_median;
     report->status_count = {};

@@ -34,13 +34,23 @@ double rms_error_deg(const PointSet& ps, const PointAnalysis& a) {
   return std::sqrt(s / static_cast<double>(ps.size()));
 }
 
-TEST(NoiseRefit, LeavesACleanCloudAlone) {
-  const PointSet ps = noisy_sphere(8000, 0.0, 3);
+// The default analysis (with its report) and the same without the refit.
+struct WithAndWithout {
+  AnalysisReport report;
+  PointAnalysis with, without;
+};
+WithAndWithout with_and_without_refit(const PointSet& ps) {
+  WithAndWithout r;
   AnalysisParams off;
   off.noise_refit = false;
-  AnalysisReport report;
-  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
-  const PointAnalysis without = analyze(ps, off);
+  r.with = analyze(ps, AnalysisParams{}, {}, &r.report);
+  r.without = analyze(ps, off);
+  return r;
+}
+
+TEST(NoiseRefit, LeavesACleanCloudAlone) {
+  const PointSet ps = noisy_sphere(8000, 0.0, 3);
+  const auto [report, with, without] = with_and_without_refit(ps);
   EXPECT_EQ(report.noise_refitted, 0u);
   EXPECT_EQ(report.noise_scale_k, 0);
   for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(with.normals[i], without.normals[i]) << i;
@@ -50,11 +60,7 @@ TEST(NoiseRefit, NoisyCloudGetsBetterNormalsAtALargerSize) {
   // Spacing of 8 000 points on the unit sphere: about sqrt(4 pi / 8000) = 0.04; sigma is a
   // third of it, the referee's noise_low is about that.
   const PointSet ps = noisy_sphere(8000, 0.013, 5);
-  AnalysisParams off;
-  off.noise_refit = false;
-  AnalysisReport report;
-  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
-  const PointAnalysis without = analyze(ps, off);
+  const auto [report, with, without] = with_and_without_refit(ps);
   EXPECT_GT(report.noise_refitted, ps.size() * 9 / 10);
   EXPECT_GT(report.noise_scale_k, AnalysisParams{}.k) << "a jet over no more points than the one-ring's";
   const double before = rms_error_deg(ps, without), after = rms_error_deg(ps, with);
@@ -87,9 +93,7 @@ TEST(NoiseRefit, HalfANoisyCloudIsRefittedAndTheCleanHalfIsNot) {
   std::normal_distribution<double> g(0.0, 0.015);
   for (Eigen::Vector3d& p : ps.positions)
     if (p.z() > 0.1) p *= 1.0 + g(rng);
-  AnalysisParams off;
-  off.noise_refit = false;
-  const PointAnalysis with = analyze(ps, AnalysisParams{}), without = analyze(ps, off);
+  const auto [report, with, without] = with_and_without_refit(ps);
   std::size_t changed_north = 0, north = 0, changed_south = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const bool changed = with.normals[i] != without.normals[i];

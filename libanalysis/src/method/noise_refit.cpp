@@ -119,8 +119,7 @@ double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const Analysis
 
 NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                      std::span<const float> gate_raw, std::span<Eigen::Vector3d> normals,
-                                     std::span<std::uint8_t> refitted, const AnalysisParams& p,
-                                     const RunControl& control) {
+                                     const AnalysisParams& p, const RunControl& control) {
   NoiseRefitReport rep;
   const std::size_t m = points.size();
   if (!p.noise_refit || m < 8) return rep;
@@ -159,7 +158,6 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   // A few scattered gated points are geometry the gate mistakes for noise (creases, anisotropic
   // mesh vertices: 11 of fandisk's 6 475 vertices); noise covers regions.
   if (members.empty() || static_cast<double>(members.size()) < p.noise_min_share * static_cast<double>(m)) return rep;
-  rep.gated = members.size();
   {
     std::vector<float> g;
     g.reserve(members.size());
@@ -222,7 +220,6 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
       break;
     }
   rep.scale_k = ladder[chosen];
-  rep.noise_sigma = sigma;
 
   // Where a point's own fit at the cloud's size leaves much more than the cloud's median
   // residual there (a crease or a tight bend inside its neighbourhood: bias, not noise), the
@@ -231,7 +228,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
 
   // 3. The refit, keeping each normal's side.
   const auto k_cloud = static_cast<std::size_t>(rep.scale_k);
-  std::vector<std::uint8_t> smaller(members.size(), 0);
+  std::vector<std::uint8_t> refitted(members.size(), 0);
   parallel_for(members.size(), part_of(control, 0.5, 1.0), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s];
@@ -243,13 +240,12 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
       if (!f.ok) continue;
       best = f;  // the smallest size is the last resort
       if (f.residual <= allowed) break;
-      smaller[s] = 1;
     }
     if (!best.ok) return;
     normals[i] = best.normal.dot(normals[i]) < 0 ? Eigen::Vector3d(-best.normal) : best.normal;
-    refitted[i] = 1;
+    refitted[s] = 1;
   });
-  for (const std::uint8_t x : smaller) rep.smaller_scale += x;
+  for (const std::uint8_t x : refitted) rep.refitted += x;
   return rep;
 }
 

@@ -36,11 +36,9 @@ double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const Analysis
 
 /// What the stage did, for the report.
 struct NoiseRefitReport {
-  std::size_t gated = 0;   ///< points refitted
+  std::size_t refitted = 0;  ///< points whose normal was replaced
   int scale_k = 0;         ///< neighbours of their jet fits (0 when none was gated)
   double gate_median = 0;  ///< median gate value over the gated points
-  double noise_sigma = 0;  ///< the noise amplitude found (length units)
-  std::size_t smaller_scale = 0;  ///< gated points fitted at a smaller size (bias at the cloud's size)
 };
 
 /// Refits the normals of the points whose neighbourhood is noisy (see params noise_*):
@@ -51,7 +49,6 @@ struct NoiseRefitReport {
 /// bias, with the sign of the normal they replace. Deterministic for any thread count.
 NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                      std::span<const float> gate_raw, std::span<Eigen::Vector3d> normals,
-                                     std::span<std::uint8_t> refitted, const AnalysisParams& p,
-                                     const RunControl& control);
+                                     const AnalysisParams& p, const RunControl& control);
 
 }  // namespace onering::method
