@@ -156,7 +156,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   for (std::size_t i = 0; i < m; ++i)
     if (gated[i]) members.push_back(static_cast<std::uint32_t>(i));
   // A few scattered gated points are geometry the gate mistakes for noise (creases, anisotropic
-  // mesh vertices: 11 of fandisk's 6 475 vertices); noise covers regions.
+  // mesh vertices: 11 of fandisk's 6 475 vertices, 3% of the dragon's); noise covers regions.
   if (members.empty() || static_cast<double>(members.size()) < p.noise_min_share * static_cast<double>(m)) return rep;
   {
     std::vector<float> g;
