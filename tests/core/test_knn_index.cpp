@@ -41,6 +41,38 @@ TEST(KnnIndex, NeighboursOfEqualBruteForceOnRandomCloudWithDuplicates) {
   }
 }
 
+// Queries of 200 neighbours and more go through a heap instead of nanoflann's sorted insertion
+// (knn_index.cpp): the same brute-force check there, on a lattice full of equal distances (where
+// a result set that let a no-nearer point displace the farthest would return wrong distances)
+// and on a random cloud with duplicates.
+TEST(KnnIndex, LargeQueriesEqualBruteForceOnALatticeAndWithDuplicates) {
+  std::vector<Eigen::Vector3d> lattice;
+  for (int x = 0; x < 16; ++x)
+    for (int y = 0; y < 16; ++y)
+      for (int z = 0; z < 8; ++z) lattice.emplace_back(x, y, z);
+  auto cloud = test::random_cloud(3000, 7);
+  for (std::size_t c = 0; c < 200; ++c) cloud.push_back(cloud[c * 13]);
+  for (const auto* p : {&lattice, &cloud}) {
+    const KnnIndex index(*p);
+    for (const std::size_t k : {199u, 200u, 333u, 900u}) {
+      std::vector<std::uint32_t> idx(k);
+      std::vector<double> d2(k);
+      for (std::size_t i = 0; i < p->size(); i += 97) {
+        ASSERT_EQ(index.neighbours_of(static_cast<std::uint32_t>(i), k, idx.data(), d2.data()), k);
+        const auto ref = brute_force_dist2(*p, i);
+        std::vector<std::uint32_t> seen(idx);
+        std::sort(seen.begin(), seen.end());
+        EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end()) << "point " << i << ": a neighbour twice";
+        for (std::size_t j = 0; j < k; ++j) {
+          EXPECT_NE(idx[j], i) << "point " << i << " is its own neighbour";
+          ASSERT_EQ(d2[j], ref[j]) << "point " << i << " rank " << j << " of k = " << k;
+          EXPECT_EQ(d2[j], ((*p)[idx[j]] - (*p)[i]).squaredNorm());
+        }
+      }
+    }
+  }
+}
+
 TEST(KnnIndex, ComputeKnnIsIdenticalForOneAndTwoThreads) {
   const auto p = test::random_cloud(5000, 9);
   const KnnIndex index(p);

@@ -7,6 +7,8 @@
 #include <nanoflann.hpp>
 
 #include <algorithm>
+#include <limits>
+#include <vector>
 #include <string>
 
 namespace onering {
@@ -26,6 +28,80 @@ struct CloudAdaptor {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3,
                                                  std::uint32_t>;
 constexpr std::size_t kLeafSize = 10;
+
+// nanoflann's KNNResultSet keeps its k results sorted as they arrive: O(k) per insertion. For
+// the hundreds of neighbours of the noise refit's jets that was a third of a noisy cloud's time.
+// This set keeps a max-heap on (distance, arrival) instead, O(log k) per insertion, and sorts
+// once at the end: the same neighbours in the same order, ties in arrival order as KNNResultSet
+// leaves them, so the choice between the two is a matter of speed only.
+class HeapKnnResultSet {
+ public:
+  using DistanceType = double;
+  using IndexType = std::uint32_t;
+  using CountType = std::size_t;
+  struct Entry {
+    double dist;
+    std::size_t arrival;
+    std::uint32_t index;
+  };
+
+  HeapKnnResultSet(std::size_t capacity, std::vector<Entry>& heap) : capacity_(capacity), heap_(heap) {
+    heap_.clear();
+  }
+  [[nodiscard]] std::size_t size() const { return heap_.size(); }
+  [[nodiscard]] bool full() const { return heap_.size() == capacity_; }
+  bool addPoint(double dist, std::uint32_t index) {
+    const Entry e{dist, arrivals_++, index};
+    if (heap_.size() == capacity_) {
+      // nanoflann compares against the worst distance once per leaf, so a point may come in
+      // no nearer than the current worst: KNNResultSet drops it, and so does this set.
+      if (!(dist < heap_.front().dist)) return true;
+      std::pop_heap(heap_.begin(), heap_.end(), before);
+      heap_.back() = e;
+    } else {
+      heap_.push_back(e);
+    }
+    std::push_heap(heap_.begin(), heap_.end(), before);
+    return true;
+  }
+  [[nodiscard]] double worstDist() const {
+    return full() ? heap_.front().dist : std::numeric_limits<double>::max();
+  }
+  // Nearest first into idx / dist2; returns the count.
+  std::size_t sorted_into(std::uint32_t* idx, double* dist2) {
+    std::sort_heap(heap_.begin(), heap_.end(), before);
+    for (std::size_t j = 0; j < heap_.size(); ++j) idx[j] = heap_[j].index, dist2[j] = heap_[j].dist;
+    return heap_.size();
+  }
+
+ private:
+  struct Before {  // a function object, so that the heap algorithms inline it
+    bool operator()(const Entry& a, const Entry& b) const {
+      return a.dist < b.dist || (a.dist == b.dist && a.arrival < b.arrival);
+    }
+  };
+  static constexpr Before before{};
+  std::size_t capacity_;
+  std::vector<Entry>& heap_;
+  std::size_t arrivals_ = 0;
+};
+
+// From this many results on, the heap is used. Measured on the referee's fandisk noise_high
+// (100k points, `onering normals`, 3 alternating pairs against sorted insertion throughout): from
+// 48 on, 0.99x the time; from 200 on, 0.95x (the heap loses on the 50-100 of the retries and the
+// gate's region, and wins on the refit's 300-800).
+constexpr std::size_t kHeapFrom = 200;
+
+// Per-thread buffers of the large queries, grown once (no allocation per point).
+struct LargeQueryBuffers {
+  std::vector<HeapKnnResultSet::Entry> heap;
+  std::vector<std::uint32_t> idx;
+  std::vector<double> d2;
+};
+LargeQueryBuffers& large_query_buffers() {
+  thread_local LargeQueryBuffers b;
+  return b;
+}
 }  // namespace
 
 struct KnnIndex::Impl {
@@ -44,6 +120,11 @@ std::size_t KnnIndex::size() const { return impl_->cloud.pts.size(); }
 
 std::size_t KnnIndex::nearest(const Eigen::Vector3d& q, std::size_t k, std::uint32_t* idx, double* dist2) const {
   if (k == 0 || size() == 0) return 0;
+  if (k >= kHeapFrom) {
+    HeapKnnResultSet result(k, large_query_buffers().heap);
+    impl_->tree.findNeighbors(result, q.data(), nanoflann::SearchParams());
+    return result.sorted_into(idx, dist2);
+  }
   nanoflann::KNNResultSet<double, std::uint32_t> result(k);
   result.init(idx, dist2);
   impl_->tree.findNeighbors(result, q.data(), nanoflann::SearchParams());
@@ -58,15 +139,13 @@ std::size_t KnnIndex::neighbours_of(std::uint32_t i, std::size_t k, std::uint32_
   constexpr std::size_t kStackMax = 128;
   std::uint32_t idx_buf[kStackMax + 1];
   double d2_buf[kStackMax + 1];
-  std::vector<std::uint32_t> idx_heap;
-  std::vector<double> d2_heap;
   std::uint32_t* ib = idx_buf;
   double* db = d2_buf;
   if (k > kStackMax) {
-    idx_heap.resize(k + 1);
-    d2_heap.resize(k + 1);
-    ib = idx_heap.data();
-    db = d2_heap.data();
+    LargeQueryBuffers& b = large_query_buffers();
+    if (b.idx.size() < k + 1) b.idx.resize(k + 1), b.d2.resize(k + 1);
+    ib = b.idx.data();
+    db = b.d2.data();
   }
   const std::size_t found = nearest(impl_->cloud.pts[i], k + 1, ib, db);
   std::size_t out = 0;
