@@ -111,23 +111,43 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::vector<std::uint8_t> ring_len(m, 0);
   std::vector<float> gate_raw(params.noise_refit ? m : 0, 0.0f);
   const auto gate_k = static_cast<std::size_t>(params.noise_gate_k);
-  // Progress: the per-point analysis, then the noise refit (noise_refit.hpp).
-  const double analysis_share = params.noise_refit ? 0.9 : 1.0;
+  auto gate_value = [&](std::size_t i, ThreadState& ts, std::size_t found) {
+    if (found < gate_k) return;
+    ts.nearest.assign(1, merge.unique[i]);
+    ts.nearest.insert(ts.nearest.end(), ts.positions.begin(), ts.positions.begin() + static_cast<std::ptrdiff_t>(gate_k));
+    gate_raw[i] = static_cast<float>(method::noise_gate_value(ts.nearest, params));
+  };
+  // With feature models or the full retries of section 6.1, the gate runs first: a noisy point's
+  // retries cannot resolve its noise score, so they stop at the gap retries (adaptive_retry.cpp),
+  // and its feature search is cut down (feature_search.cpp). Otherwise the gate reuses the
+  // analysis' neighbour query.
+  const bool gate_first =
+      params.noise_refit && (params.features != Features::None || method::retry_mode(params) == AdaptiveK::Full);
+  std::vector<std::uint8_t> gated;
+  // Progress: the gate values and the gate (when first), the per-point analysis, the refit.
+  const double gate_end = gate_first ? 0.07 : 0.0, analysis_end = params.noise_refit ? 0.9 : 1.0;
+  if (gate_first) {
+    parallel_for(m, part_of(control, 0, 0.05), [&](std::size_t i, int thread) {
+      ThreadState& ts = *state[static_cast<std::size_t>(thread)];
+      const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), gate_k, ts.idx.data(), ts.d2.data());
+      ts.positions.resize(found);
+      for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
+      gate_value(i, ts, found);
+    });
+    gated = method::gate_noisy_points(index, gate_raw, params, part_of(control, 0.05, gate_end));
+  }
 
-  parallel_for(m, part_of(control, 0, analysis_share), [&](std::size_t i, int thread) {
+  parallel_for(m, part_of(control, gate_end, analysis_end), [&](std::size_t i, int thread) {
     ThreadState& ts = *state[static_cast<std::size_t>(thread)];
     const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), kn, ts.idx.data(), ts.d2.data());
     ts.positions.resize(found);
     for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
     if (timed) ts.times.knn += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ts.search.noisy = !gated.empty() && gated[i] != 0;
     method::analyse_point(ts.search, merge.unique[i], ts.positions, point_seed(params.seed, merge.first_input[i]),
                           ts.result, timed ? &ts.times : nullptr);
-    if (params.noise_refit && found >= gate_k) {
-      ts.nearest.assign(1, merge.unique[i]);
-      ts.nearest.insert(ts.nearest.end(), ts.positions.begin(), ts.positions.begin() + static_cast<std::ptrdiff_t>(gate_k));
-      gate_raw[i] = static_cast<float>(method::noise_gate_value(ts.nearest, params));
-    }
+    if (params.noise_refit && !gate_first) gate_value(i, ts, found);
     const PointResult& r = ts.result;
     u.normals[i] = r.normal;
     u.shape[i] = r.shape;
@@ -144,9 +164,12 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   });
 
   method::NoiseRefitReport noise;
-  if (params.noise_refit)
-    noise = method::refit_noisy_normals(index, merge.unique, gate_raw, u.normals, params,
-                                        part_of(control, analysis_share, 1));
+  if (params.noise_refit) {
+    const double refit_start = gate_first ? analysis_end : analysis_end + 0.02;
+    if (!gate_first) gated = method::gate_noisy_points(index, gate_raw, params, part_of(control, analysis_end, refit_start));
+    noise = method::refit_noisy_normals(index, merge.unique, gate_raw, gated, u.normals, params,
+                                        part_of(control, refit_start, 1));
+  }
 
   // Scatter to input order; duplicates share their representative's result.
   const std::size_t n = points.size();

@@ -77,6 +77,31 @@ TEST(NoiseRefit, StrongerNoiseTakesALargerSize) {
   EXPECT_GT(high.noise_scale_k, low.noise_scale_k);
 }
 
+// With feature models, section 6.1's full retries resolve nothing on a noisy point (every size
+// has a high noise score): a gated point keeps only the gap retries. So on a cloud that is noisy
+// everywhere, the full retries give the same analysis as the gap retries; without the noise
+// stage they do not (the retries run, and change results).
+TEST(NoiseRefit, NoisyPointsStopAtTheGapRetries) {
+  const PointSet ps = noisy_sphere(2000, 0.03, 11);
+  AnalysisParams full, gaps;
+  full.features = gaps.features = Features::All;
+  gaps.adaptive_k = AdaptiveK::Gaps;
+  AnalysisReport report;
+  const PointAnalysis a = analyze(ps, full, {}, &report), b = analyze(ps, gaps);
+  ASSERT_EQ(report.noise_refitted, ps.size()) << "the test needs every point gated";
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ASSERT_EQ(a.normals[i], b.normals[i]) << i;
+    ASSERT_EQ(a.shape[i], b.shape[i]) << i;
+    ASSERT_EQ(a.k_used[i], b.k_used[i]) << i;
+  }
+  full.noise_refit = gaps.noise_refit = false;
+  const PointAnalysis c = analyze(ps, full), d = analyze(ps, gaps);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    differ += c.k_used[i] != d.k_used[i] || c.shape[i] != d.shape[i] || c.normals[i] != d.normals[i];
+  EXPECT_GT(differ, ps.size() / 20) << "without the gate the full retries should change many points";
+}
+
 TEST(NoiseRefit, SameNormalsOnOneAndTwoThreads) {
   const PointSet ps = noisy_sphere(4000, 0.02, 9);
   RunControl one, two;

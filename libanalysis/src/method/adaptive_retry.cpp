@@ -15,19 +15,18 @@
 
 namespace onering::method {
 
-namespace {
-
 AdaptiveK retry_mode(const AnalysisParams& p) {
   if (p.adaptive_k != AdaptiveK::Auto) return p.adaptive_k;
   return p.features != Features::None ? AdaptiveK::Full : AdaptiveK::Gaps;
 }
 
-}  // namespace
-
 void retry_with_other_sizes(SearchState& s, const Eigen::Vector3d& d, const std::array<Eigen::Vector3d, 3>& starts,
                             std::size_t k, std::size_t ks, PointResult& r) {
   const AnalysisParams& p = s.params;
-  const AdaptiveK mode = retry_mode(p);
+  AdaptiveK mode = retry_mode(p);
+  // Under noise every size leaves a high noise score and a ragged boundary test: the full
+  // retries would try every size and resolve nothing (650 points/s at the referee's noise_high).
+  if (mode == AdaptiveK::Full && s.noisy) mode = AdaptiveK::Gaps;
   if (mode == AdaptiveK::Off) return;
   const bool full = mode == AdaptiveK::Full;
   const bool base_gap = s.result_gap;

@@ -117,27 +117,18 @@ double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const Analysis
   return f.ok ? f.residual / h : 0.0;
 }
 
-NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
-                                     std::span<const float> gate_raw, std::span<Eigen::Vector3d> normals,
-                                     const AnalysisParams& p, const RunControl& control) {
-  NoiseRefitReport rep;
-  const std::size_t m = points.size();
-  if (!p.noise_refit || m < 8) return rep;
-  // A jet over more than noise_fit_max_share of the cloud is no longer local (and on a small
-  // cloud of pure 3-D noise the sizes up to noise_fit_k_max would cost the most for nothing).
-  const auto cap = std::min(m - 1, static_cast<std::size_t>(std::max(
-                                       static_cast<double>(p.noise_fit_k_min), p.noise_fit_max_share * static_cast<double>(m))));
-  const std::vector<int> ladder = jet_ladder(p, cap);
-  if (ladder.empty()) return rep;
+std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<const float> gate_raw,
+                                            const AnalysisParams& p, const RunControl& control) {
+  const std::size_t m = gate_raw.size();
+  std::vector<std::uint8_t> gated;
+  if (!p.noise_refit || m < 8) return gated;
+  gated.assign(m, 0);
   const int threads = thread_count(control);
   const auto region = std::min(static_cast<std::size_t>(p.noise_gate_region), m - 1);
-  const auto kmax = static_cast<std::size_t>(ladder.back());
   std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
-  for (auto& b : buf) b = std::make_unique<Buffers>(std::max(region, kmax));
-
-  // 1. The gate: a quantile of the gate values of the point and its region.
-  std::vector<std::uint8_t> gated(m, 0);
-  parallel_for(m, part_of(control, 0.0, 0.2), [&](std::size_t i, int t) {
+  for (auto& b : buf) b = std::make_unique<Buffers>(region);
+  // A quantile of the gate values of the point and its region.
+  parallel_for(m, control, [&](std::size_t i, int t) {
     // A point whose own value is under half the threshold is not looked at: in a noisy cloud
     // that is a chi-square tail of about 1e-4 (7 degrees of freedom at a quarter of the noise),
     // and on clean data it spares almost every point the region's neighbour query.
@@ -152,12 +143,36 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
                      b.values.begin() + static_cast<std::ptrdiff_t>(found + 1));
     gated[i] = b.values[nth] > p.noise_gate_threshold;
   });
+  // A few scattered gated points are geometry the gate mistakes for noise (creases, anisotropic
+  // mesh vertices: 11 of fandisk's 6 475 vertices, 3% of the dragon's); noise covers regions.
+  std::size_t count = 0;
+  for (const std::uint8_t g : gated) count += g;
+  if (count == 0 || static_cast<double>(count) < p.noise_min_share * static_cast<double>(m)) gated.clear();
+  return gated;
+}
+
+NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
+                                     std::span<const float> gate_raw, std::span<const std::uint8_t> gated,
+                                     std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
+                                     const RunControl& control) {
+  NoiseRefitReport rep;
+  const std::size_t m = points.size();
+  if (!p.noise_refit || gated.size() != m) return rep;
+  // A jet over more than noise_fit_max_share of the cloud is no longer local (and on a small
+  // cloud of pure 3-D noise the sizes up to noise_fit_k_max would cost the most for nothing).
+  const auto cap = std::min(m - 1, static_cast<std::size_t>(std::max(
+                                       static_cast<double>(p.noise_fit_k_min), p.noise_fit_max_share * static_cast<double>(m))));
+  const std::vector<int> ladder = jet_ladder(p, cap);
+  if (ladder.empty()) return rep;
+  const int threads = thread_count(control);
+  const auto kmax = static_cast<std::size_t>(ladder.back());
+  std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
+  for (auto& b : buf) b = std::make_unique<Buffers>(kmax);
+
   std::vector<std::uint32_t> members;
   for (std::size_t i = 0; i < m; ++i)
     if (gated[i]) members.push_back(static_cast<std::uint32_t>(i));
-  // A few scattered gated points are geometry the gate mistakes for noise (creases, anisotropic
-  // mesh vertices: 11 of fandisk's 6 475 vertices, 3% of the dragon's); noise covers regions.
-  if (members.empty() || static_cast<double>(members.size()) < p.noise_min_share * static_cast<double>(m)) return rep;
+  if (members.empty()) return rep;
   {
     std::vector<float> g;
     g.reserve(members.size());
@@ -166,11 +181,11 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     rep.gate_median = g[g.size() / 2];
   }
 
-  // 2. The cloud's jet size, from evenly spread gated points: residual over radius per size.
+  // 1. The cloud's jet size, from evenly spread gated points: residual over radius per size.
   const std::size_t samples = std::min(members.size(), static_cast<std::size_t>(p.noise_scale_samples));
   const std::size_t L = ladder.size();
   std::vector<double> ratio(samples * L, std::numeric_limits<double>::quiet_NaN()), residual(samples * L, 0.0);
-  parallel_for(samples, part_of(control, 0.2, 0.5), [&](std::size_t s, int t) {
+  parallel_for(samples, part_of(control, 0.0, 0.4), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s * members.size() / samples];
     const std::size_t found = gather(index, points, i, kmax, b);
@@ -226,10 +241,10 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   // point takes the largest smaller size whose fit is within noise_bias_factor of it.
   const double allowed = p.noise_bias_factor * med_residual[chosen];
 
-  // 3. The refit, keeping each normal's side.
+  // 2. The refit, keeping each normal's side.
   const auto k_cloud = static_cast<std::size_t>(rep.scale_k);
   std::vector<std::uint8_t> refitted(members.size(), 0);
-  parallel_for(members.size(), part_of(control, 0.5, 1.0), [&](std::size_t s, int t) {
+  parallel_for(members.size(), part_of(control, 0.4, 1.0), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s];
     const std::size_t found = gather(index, points, i, k_cloud, b);

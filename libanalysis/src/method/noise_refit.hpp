@@ -41,14 +41,22 @@ struct NoiseRefitReport {
   double gate_median = 0;  ///< median gate value over the gated points
 };
 
-/// Refits the normals of the points whose neighbourhood is noisy (see params noise_*):
-/// `gate_raw` holds noise_gate_value for every point; normals of gated points are replaced by
-/// jet normals at one neighbourhood size chosen for the whole cloud from its noise amplitude
-/// (the smallest size of the ladder noise_fit_k_min..noise_fit_k_max whose expected normal
-/// error from the noise is at most noise_normal_error), smaller where that size's fit shows
-/// bias, with the sign of the normal they replace. Deterministic for any thread count.
+/// The noise gate over the whole cloud (see params noise_gate_*): per point, 1 when the
+/// noise_gate_quantile of the gate values of the point and its noise_gate_region nearest
+/// exceeds noise_gate_threshold. `gate_raw` holds noise_gate_value for every point. Empty when
+/// fewer than noise_min_share of the points are gated: the cloud is not noisy. Deterministic
+/// for any thread count.
+std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<const float> gate_raw,
+                                            const AnalysisParams& p, const RunControl& control);
+
+/// Refits the normals of the gated points (`gated` from gate_noisy_points; nothing when it is
+/// empty): jet normals at one neighbourhood size chosen for the whole cloud from its noise
+/// amplitude (the smallest size of the ladder noise_fit_k_min..noise_fit_k_max whose expected
+/// normal error from the noise is at most noise_normal_error), smaller where that size's fit
+/// shows bias, with the sign of the normal they replace. Deterministic for any thread count.
 NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
-                                     std::span<const float> gate_raw, std::span<Eigen::Vector3d> normals,
-                                     const AnalysisParams& p, const RunControl& control);
+                                     std::span<const float> gate_raw, std::span<const std::uint8_t> gated,
+                                     std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
+                                     const RunControl& control);
 
 }  // namespace onering::method

@@ -54,6 +54,9 @@ struct SearchState {
   StageTimes* times = nullptr;  // the stages' time is added here when not null
   Rng rng{0};
   bool boundaries = false, edges = false, corners = false;
+  // The point lies in a region the noise gate found noisy (noise_refit.hpp): its normal will be
+  // refitted, and a retry cannot resolve a noise score, so only the gap retries run.
+  bool noisy = false;
 
   // The neighbourhoods of the current size: Q for the one-ring, and the shape models' Q.
   Neighbourhood ring_nb, shape_nb;
@@ -145,6 +148,9 @@ void search_features(SearchState& s);
 /// final_choice.cpp (section 6): the reported normal, ring, class, scores and confidence.
 /// Sets s.result_gap. `fallback_normal` is used when no pair was valid.
 void choose_final(SearchState& s, const Eigen::Vector3d& fallback_normal, PointResult& result);
+
+/// The retries `p` asks for, with Auto resolved: Full with feature models, Gaps without.
+AdaptiveK retry_mode(const AnalysisParams& p);
 
 /// adaptive_retry.cpp (section 6.1): when the result needs it, retry with smaller and larger
 /// neighbourhoods; a retry replaces `result` only when it resolves the trigger.
