@@ -59,7 +59,6 @@ void AnalysisParams::validate() const {
   require(noise_normal_error > 0, "noise_normal_error", "> 0");
   require(noise_scale_samples >= 1, "noise_scale_samples", ">= 1");
   require(noise_bias_factor >= 1, "noise_bias_factor", ">= 1");
-  require(noise_feature_restarts >= 0, "noise_feature_restarts", ">= 0");
   require(confidence_noise_scale > 0, "confidence_noise_scale", "> 0");
   require(confidence_ring_scale > 0, "confidence_ring_scale", "> 0");
 }
@@ -287,9 +286,6 @@ const std::vector<Field>& fields() {
       real_field("noise_bias_factor", "-",
                  "a refitted point whose residual exceeds this x the cloud's takes a smaller size",
                  &AnalysisParams::noise_bias_factor),
-      int_field("noise_feature_restarts", "-",
-                "with feature models: optimisations of each edge / corner model of a gated point",
-                &AnalysisParams::noise_feature_restarts),
       real_field("confidence_noise_scale", "-", "confidence = exp(-e_s / this - e_p / confidence_ring_scale)",
                  &AnalysisParams::confidence_noise_scale),
       real_field("confidence_ring_scale", "-", "see confidence_noise_scale", &AnalysisParams::confidence_ring_scale),

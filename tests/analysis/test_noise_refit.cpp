@@ -78,9 +78,10 @@ TEST(NoiseRefit, StrongerNoiseTakesALargerSize) {
 }
 
 // With feature models, section 6.1's full retries resolve nothing on a noisy point (every size
-// has a high noise score): a gated point keeps only the gap retries. So on a cloud that is noisy
-// everywhere, the full retries give the same analysis as the gap retries; without the noise
-// stage they do not (the retries run, and change results).
+// has a high noise score): a gated point keeps only the gap retries, and is offered no edge or
+// corner models. So on a sphere that is noisy everywhere, the full retries give the same
+// analysis as the gap retries, and no point is an edge or a corner; without the noise stage
+// neither holds.
 TEST(NoiseRefit, NoisyPointsStopAtTheGapRetries) {
   const PointSet ps = noisy_sphere(2000, 0.03, 11);
   AnalysisParams full, gaps;
@@ -93,13 +94,18 @@ TEST(NoiseRefit, NoisyPointsStopAtTheGapRetries) {
     ASSERT_EQ(a.normals[i], b.normals[i]) << i;
     ASSERT_EQ(a.shape[i], b.shape[i]) << i;
     ASSERT_EQ(a.k_used[i], b.k_used[i]) << i;
+    ASSERT_NE(a.shape[i], ShapeClass::Edge) << i;
+    ASSERT_NE(a.shape[i], ShapeClass::Corner) << i;
   }
   full.noise_refit = gaps.noise_refit = false;
   const PointAnalysis c = analyze(ps, full), d = analyze(ps, gaps);
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i)
+  std::size_t differ = 0, features = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
     differ += c.k_used[i] != d.k_used[i] || c.shape[i] != d.shape[i] || c.normals[i] != d.normals[i];
+    features += c.shape[i] == ShapeClass::Edge || c.shape[i] == ShapeClass::Corner;
+  }
   EXPECT_GT(differ, ps.size() / 20) << "without the gate the full retries should change many points";
+  EXPECT_GT(features, ps.size() / 100) << "without the gate the noise should pass for edges and corners";
 }
 
 TEST(NoiseRefit, SameNormalsOnOneAndTwoThreads) {

@@ -100,11 +100,12 @@ bool feature_is_valid(SearchState& s, const FeatureFit& f) {
 void search_features(SearchState& s) {
   s.seeds.clear();
   s.seed_planes.clear();
+  // A gated point (noise_refit.hpp): noise hides creases at the one-ring's scale, and its wedge
+  // normals make nearly every wedge pair a seed whose model resolves nothing; the refit replaces
+  // its normal anyway (docs/decisions.md, "Noise", item 6).
+  if (s.noisy) return;
   if (s.have_smooth) add_feature_seeds(s, s.best_smooth.ring, s.best_smooth.normal);
-  // A gated point's wedge normals are noise: nearly every pair of them passes the angle test, and
-  // each further ring adds seeds that resolve nothing (params noise_feature_restarts).
-  if (!s.noisy || !s.have_smooth)
-    for (std::size_t c = 0; c < s.initial_count; ++c) add_feature_seeds(s, s.initial[c].ring, s.initial[c].normal);
+  for (std::size_t c = 0; c < s.initial_count; ++c) add_feature_seeds(s, s.initial[c].ring, s.initial[c].normal);
   for (std::size_t i = 0; i < s.seeds.size() && s.features.size() < kMaxFeatures; ++i) {
     const auto planes = static_cast<std::size_t>(s.seed_planes[i]);
     FeatureFit f;
@@ -122,8 +123,7 @@ void search_features(SearchState& s) {
     consider(s, s.ring, f.normal, s.proj);
     s.feature_start.ring = s.ring;  // reuses its capacity
     s.feature_start.normal = f.normal;
-    const int restarts = s.noisy ? s.params.noise_feature_restarts : s.params.restarts;
-    for (int restart = 0; restart < restarts; ++restart) optimise_ring(s, s.feature_start, restart);
+    for (int restart = 0; restart < s.params.restarts; ++restart) optimise_ring(s, s.feature_start, restart);
     s.fixed_feature = -1;
   }
 }

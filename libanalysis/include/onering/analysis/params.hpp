@@ -190,12 +190,6 @@ struct AnalysisParams {
   /// residual there (a crease or tight bend: bias, not noise) takes the largest smaller size of
   /// the ladder that does not, or the smallest size.
   double noise_bias_factor = 1.5;
-  /// With feature models, a gated point (whose normal the refit replaces) seeds edge and corner
-  /// models from its best smooth one-ring only, and optimises each this many times instead of
-  /// `restarts`; its retries stop at the gap retries. Noise makes almost every wedge pair a
-  /// seed, and no size resolves a noise score: `--features all` ran at 650 points/s on the
-  /// referee's noise_high (docs/decisions.md, "Noise", item 5).
-  int noise_feature_restarts = 1;
 
   // --- Randomness (section 4.2 importance sampling) ----------------------------------------------
   /// The generator of point i is seeded from (seed, i): results do not depend on thread count.
