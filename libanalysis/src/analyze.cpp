@@ -119,8 +119,8 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   };
   // With feature models or the full retries of section 6.1, the gate runs first: a noisy point's
   // retries cannot resolve its noise score, so they stop at the gap retries (adaptive_retry.cpp),
-  // and its feature search is cut down (feature_search.cpp). Otherwise the gate reuses the
-  // analysis' neighbour query.
+  // and it is offered no edge or corner models (feature_search.cpp). Otherwise the gate reuses
+  // the analysis' neighbour query.
   const bool gate_first =
       params.noise_refit && (params.features != Features::None || method::retry_mode(params) == AdaptiveK::Full);
   std::vector<std::uint8_t> gated;
@@ -129,7 +129,10 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (gate_first) {
     parallel_for(m, part_of(control, 0, 0.05), [&](std::size_t i, int thread) {
       ThreadState& ts = *state[static_cast<std::size_t>(thread)];
-      const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), gate_k, ts.idx.data(), ts.d2.data());
+      // At most kn, as in the analysis' own query (the buffers' size): a gate_k above it gives
+      // no gate value either way.
+      const std::size_t found =
+          index.neighbours_of(static_cast<std::uint32_t>(i), std::min(gate_k, kn), ts.idx.data(), ts.d2.data());
       ts.positions.resize(found);
       for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
       gate_value(i, ts, found);

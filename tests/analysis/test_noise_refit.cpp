@@ -149,6 +149,28 @@ TEST(NoiseRefit, DegenerateNoisyInputsGiveFiniteNormals) {
   }
 }
 
+// A gate over more neighbours than the analysis fetches (here 25: feature models without
+// retries) gives no gate value, with the gate run first as with the gate run after: nothing is
+// gated, and the analysis is that without the stage (under ASan: no read past its buffers).
+TEST(NoiseRefit, AGateLargerThanTheNeighbourhoodGatesNothing) {
+  const PointSet ps = noisy_sphere(1500, 0.03, 17);
+  for (const Features f : {Features::None, Features::All}) {
+    AnalysisParams p;
+    p.features = f;
+    p.adaptive_k = AdaptiveK::Off;
+    p.noise_gate_k = 200;
+    AnalysisReport report;
+    const PointAnalysis a = analyze(ps, p, {}, &report);
+    p.noise_refit = false;
+    const PointAnalysis b = analyze(ps, p);
+    EXPECT_EQ(report.noise_refitted, 0u);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      ASSERT_EQ(a.normals[i], b.normals[i]) << i;
+      ASSERT_EQ(a.shape[i], b.shape[i]) << i;
+    }
+  }
+}
+
 TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
   AnalysisParams p;
   set_param(p, "noise_refit", "false");
