@@ -171,6 +171,17 @@ Field real_field(const char* n, const char* sec, const char* d, double AnalysisP
   return {n, sec, d, [m](const AnalysisParams& p) { return number_text(p.*m); },
           [m, n](AnalysisParams& p, std::string_view v) { p.*m = parse_number(n, v); }};
 }
+Field bool_field(const char* n, const char* sec, const char* d, bool AnalysisParams::*m) {
+  return {n, sec, d, [m](const AnalysisParams& p) { return std::string(p.*m ? "true" : "false"); },
+          [m, n](AnalysisParams& p, std::string_view v) {
+            if (v == "true" || v == "1")
+              p.*m = true;
+            else if (v == "false" || v == "0")
+              p.*m = false;
+            else
+              throw ParameterError("parameter " + std::string(n) + ": '" + std::string(v) + "' is not true or false");
+          }};
+}
 template <class E>
 Field enum_field(const char* n, const char* sec, const char* d, E AnalysisParams::*m, const EnumNames<E>& names) {
   return {n, sec, d, [m, &names](const AnalysisParams& p) { return std::string(names.name(p.*m)); },
@@ -251,16 +262,8 @@ const std::vector<Field>& fields() {
       int_field("max_retries", "6.1", "at most this many retry sizes per point", &AnalysisParams::max_retries),
       real_field("retry_min_spread", "6.1", "a retry's neighbourhood must have variance ratio >= this (not thin)",
                  &AnalysisParams::retry_min_spread),
-      {"noise_refit", "-", "refit the normals of noisy points by a jet over a larger neighbourhood (true/false)",
-       [](const AnalysisParams& p) { return std::string(p.noise_refit ? "true" : "false"); },
-       [](AnalysisParams& p, std::string_view v) {
-         if (v == "true" || v == "1")
-           p.noise_refit = true;
-         else if (v == "false" || v == "0")
-           p.noise_refit = false;
-         else
-           throw ParameterError("parameter noise_refit: '" + std::string(v) + "' is not true or false");
-       }},
+      bool_field("noise_refit", "-", "refit the normals of noisy points by a jet over a larger neighbourhood (true/false)",
+                 &AnalysisParams::noise_refit),
       int_field("noise_gate_k", "-", "neighbours of the noise gate's jet fit (residual / spacing)",
                 &AnalysisParams::noise_gate_k),
       int_field("noise_gate_region", "-", "the gate pools its value over the point and this many neighbours",
@@ -278,6 +281,8 @@ const std::vector<Field>& fields() {
       real_field("noise_resolved_ratio", "-",
                  "noise amplitude: the residual of the smallest jet with residual / radius <= this",
                  &AnalysisParams::noise_resolved_ratio),
+      bool_field("noise_fit_weighted", "-", "the refit's jets weight their points by 1 - (d / R)^2 (true/false)",
+                 &AnalysisParams::noise_fit_weighted),
       real_field("noise_normal_error", "-",
                  "refit size: the smallest whose expected normal error from the noise (radians) is <= this",
                  &AnalysisParams::noise_normal_error),

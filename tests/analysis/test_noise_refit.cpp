@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace onering {
 namespace {
@@ -67,6 +68,52 @@ TEST(NoiseRefit, NoisyCloudGetsBetterNormalsAtALargerSize) {
   EXPECT_LT(after, 0.6 * before) << "one-ring " << before << " deg, refit " << after << " deg";
   // The refit keeps each normal on the side the analysis chose.
   for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_GE(with.normals[i].dot(without.normals[i]), 0.0) << i;
+}
+
+// n points on a torus (radii 1 and 0.35), uniform by area, moved along the normal by Gaussian
+// noise of sigma; `truth` gets the clean normals.
+PointSet noisy_torus(std::size_t n, double sigma, std::uint64_t seed, std::vector<Eigen::Vector3d>& truth) {
+  constexpr double R = 1.0, r = 0.35, kPi = 3.14159265358979323846;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, sigma);
+  PointSet ps;
+  truth.clear();
+  while (ps.size() < n) {
+    const double a = 2 * kPi * u(rng), b = 2 * kPi * u(rng);
+    if (u(rng) * (R + r) > R + r * std::cos(b)) continue;  // area element (R + r cos b)
+    const Eigen::Vector3d c(std::cos(a), std::sin(a), 0.0);
+    const Eigen::Vector3d nrm = std::cos(b) * c + std::sin(b) * Eigen::Vector3d::UnitZ();
+    ps.positions.push_back(R * c + (r + g(rng)) * nrm);
+    truth.push_back(nrm);
+  }
+  return ps;
+}
+
+// The weighted jets (noise_fit_weighted) fade their points towards the rim: less bias from the
+// surface's own bending at the size the noise needs. On a torus, whose curvature changes
+// everywhere, they beat the box jets.
+TEST(NoiseRefit, WeightedJetsBeatBoxJetsOnACurvedNoisySurface) {
+  std::vector<Eigen::Vector3d> truth;
+  const PointSet ps = noisy_torus(12000, 0.008, 11, truth);
+  AnalysisParams box;
+  box.noise_fit_weighted = false;
+  AnalysisReport rw, rb;
+  const PointAnalysis weighted = analyze(ps, AnalysisParams{}, {}, &rw), boxed = analyze(ps, box, {}, &rb);
+  ASSERT_GT(rw.noise_refitted, ps.size() * 9 / 10);
+  ASSERT_GT(rb.noise_refitted, ps.size() * 9 / 10);
+  auto rms = [&](const PointAnalysis& a) {
+    double s = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const double e = test::unoriented_angle_deg(a.normals[i], truth[i]);
+      s += e * e;
+    }
+    return std::sqrt(s / static_cast<double>(ps.size()));
+  };
+  const double w = rms(weighted), b = rms(boxed);
+  EXPECT_LT(w, 0.97 * b) << "weighted " << w << " deg over " << rw.noise_scale_k << ", box " << b << " deg over "
+                         << rb.noise_scale_k;
+  EXPECT_GT(rw.noise_scale_k, rb.noise_scale_k) << "a weighted jet counts as two thirds of its points";
 }
 
 TEST(NoiseRefit, StrongerNoiseTakesALargerSize) {
@@ -178,6 +225,10 @@ TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
   set_param(p, "noise_normal_error", "0.05");
   EXPECT_DOUBLE_EQ(p.noise_normal_error, 0.05);
   EXPECT_THROW(set_param(p, "noise_refit", "maybe"), ParameterError);
+  EXPECT_TRUE(p.noise_fit_weighted);
+  set_param(p, "noise_fit_weighted", "0");
+  EXPECT_FALSE(p.noise_fit_weighted);
+  EXPECT_THROW(set_param(p, "noise_fit_weighted", "yes"), ParameterError);
   p = {};
   p.noise_fit_k_step = 1.0;
   EXPECT_THROW(p.validate(), ParameterError);

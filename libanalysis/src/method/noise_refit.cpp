@@ -46,16 +46,29 @@ std::size_t gather(const KnnIndex& index, std::span<const Eigen::Vector3d> point
 
 }  // namespace
 
-JetFit fit_jet(std::span<const Eigen::Vector3d> pts) {
+JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted) {
   JetFit out;
   const std::size_t n = pts.size();
   if (n < 7) return out;
+  // Epanechnikov weights 1 - (d / R)^2, d the distance to the point, R just beyond the farthest:
+  // a kernel that fades to the rim fits the curvature inside the neighbourhood with less bias
+  // than the box, so a larger neighbourhood pays (docs/decisions.md, "Noise", item 3).
+  double inv_r2 = 0;
+  if (weighted) {
+    double r2 = 0;
+    for (const Eigen::Vector3d& q : pts) r2 = std::max(r2, (q - pts[0]).squaredNorm());
+    if (!(r2 > 0)) return out;
+    inv_r2 = 1.0 / (r2 * (1 + 1e-4));
+  }
+  auto weight = [&](const Eigen::Vector3d& q) { return weighted ? 1.0 - (q - pts[0]).squaredNorm() * inv_r2 : 1.0; };
+  double wsum = 0;
+  for (const Eigen::Vector3d& q : pts) wsum += weight(q);
   // The frame: PCA of the neighbourhood; its smallest axis is the height direction.
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& q : pts) c += q;
-  c /= static_cast<double>(n);
+  for (const Eigen::Vector3d& q : pts) c += weight(q) * q;
+  c /= wsum;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& q : pts) cov.noalias() += (q - c) * (q - c).transpose();
+  for (const Eigen::Vector3d& q : pts) cov.noalias() += weight(q) * (q - c) * (q - c).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   const Eigen::Vector3d ev = es.eigenvalues();
   // Coincident or collinear points: no surface to fit (the caller keeps its normal).
@@ -66,9 +79,9 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts) {
   double s2 = 0;
   for (const Eigen::Vector3d& q : pts) {
     const Eigen::Vector3d r = q - pts[0];
-    s2 += r.dot(u) * r.dot(u) + r.dot(v) * r.dot(v);
+    s2 += weight(q) * (r.dot(u) * r.dot(u) + r.dot(v) * r.dot(v));
   }
-  const double sc = std::sqrt(s2 / static_cast<double>(n));
+  const double sc = std::sqrt(s2 / wsum);
   if (!(sc > 0)) return out;
   Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> atz = Eigen::Matrix<double, 6, 1>::Zero();
@@ -83,8 +96,9 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts) {
   for (const Eigen::Vector3d& q : pts) {
     double z = 0;
     const Eigen::Matrix<double, 6, 1> a = row(q, z);
-    ata.noalias() += a * a.transpose();
-    atz.noalias() += a * z;
+    const double w = weight(q);
+    ata.noalias() += w * a * a.transpose();
+    atz.noalias() += w * a * z;
   }
   ata.diagonal().array() += 1e-12 * (ata.trace() + 1.0);  // a flat or regular lattice stays solvable
   const Eigen::Matrix<double, 6, 1> coef = ata.ldlt().solve(atz);
@@ -94,13 +108,15 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts) {
     double z = 0;
     const Eigen::Matrix<double, 6, 1> a = row(q, z);
     const double e = z - a.dot(coef);
-    ssr += e * e;
+    ssr += weight(q) * e * e;
   }
   const Eigen::Vector3d g = nz - (coef[3] / sc) * u - (coef[4] / sc) * v;
   const double len = g.norm();
   if (!(len > 0) || !std::isfinite(len)) return out;
   out.normal = g / len;
-  out.residual = std::sqrt(ssr / static_cast<double>(n - 6));
+  // Weighted: the weighted mean square, with the box's correction for the six coefficients.
+  out.residual = weighted ? std::sqrt(ssr / wsum * static_cast<double>(n) / static_cast<double>(n - 6))
+                          : std::sqrt(ssr / static_cast<double>(n - 6));
   out.ok = true;
   return out;
 }
@@ -184,7 +200,12 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   // 1. The cloud's jet size, from evenly spread gated points: residual over radius per size.
   const std::size_t samples = std::min(members.size(), static_cast<std::size_t>(p.noise_scale_samples));
   const std::size_t L = ladder.size();
-  std::vector<double> ratio(samples * L, std::numeric_limits<double>::quiet_NaN()), residual(samples * L, 0.0);
+  // The noise amplitude comes from box fits (their residual is the noise's RMS); the bias test of
+  // step 2 compares a point's fit with the median of the same kind of fit, so with weighted
+  // refits the samples' weighted residuals are kept too.
+  const bool weighted = p.noise_fit_weighted;
+  std::vector<double> ratio(samples * L, std::numeric_limits<double>::quiet_NaN()), residual(samples * L, 0.0),
+      refit_residual(samples * L, 0.0);
   parallel_for(samples, part_of(control, 0.0, 0.4), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s * members.size() / samples];
@@ -192,14 +213,19 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     for (std::size_t l = 0; l < L; ++l) {
       const auto k = static_cast<std::size_t>(ladder[l]);
       if (k > found) break;
-      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1));
+      const std::span<const Eigen::Vector3d> nb(b.pts.data(), k + 1);
+      const JetFit f = fit_jet(nb);
       const double radius = std::sqrt(b.d2[k - 1]);
-      if (f.ok && radius > 0) ratio[s * L + l] = f.residual / radius, residual[s * L + l] = f.residual;
+      if (f.ok && radius > 0) {
+        const JetFit fw = weighted ? fit_jet(nb, true) : f;
+        ratio[s * L + l] = f.residual / radius, residual[s * L + l] = f.residual;
+        refit_residual[s * L + l] = fw.ok ? fw.residual : f.residual;
+      }
     }
   });
   // Medians over the samples, per size: residual / radius, residual, radius.
   std::vector<double> med_ratio(L, std::numeric_limits<double>::infinity()), med_residual(L, 0.0),
-      med_radius(L, 0.0), col;
+      med_refit_residual(L, 0.0), med_radius(L, 0.0), col;
   col.reserve(samples);
   auto median_of = [&](std::size_t l, auto value) {
     col.clear();
@@ -212,6 +238,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   for (std::size_t l = 0; l < L; ++l) {
     med_ratio[l] = median_of(l, [&](std::size_t x) { return ratio[x]; });
     med_residual[l] = median_of(l, [&](std::size_t x) { return residual[x]; });
+    med_refit_residual[l] = median_of(l, [&](std::size_t x) { return refit_residual[x]; });
     med_radius[l] = median_of(l, [&](std::size_t x) { return residual[x] / ratio[x]; });
   }
   // The noise amplitude: the residual at the smallest size whose fit resolves the noise (a
@@ -227,10 +254,15 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   if (!std::isfinite(sigma) || !(sigma > 0)) return rep;  // no size could be fitted: keep every normal
   // The cloud's size: the smallest whose expected normal error from the noise, the slope error
   // 2 sigma / (r sqrt(k)) of a least-squares plane over k points in a disk of radius r, is at
-  // most noise_normal_error; the largest size when none is.
+  // most noise_normal_error; the largest size when none is. Epanechnikov weights raise the
+  // slope's variance by int w^2 x^2 * int x^2 / (int w x^2)^2 = 1.5 over a uniformly sampled
+  // disk (w = 1 - rho^2), as if the fit had two thirds of its points.
+  constexpr double kWeightedVariance = 1.5;
+  const double efficiency = weighted ? 1.0 / kWeightedVariance : 1.0;
   std::size_t chosen = L - 1;
   for (std::size_t l = 0; l < L; ++l)
-    if (med_radius[l] > 0 && 2 * sigma / (med_radius[l] * std::sqrt(static_cast<double>(ladder[l]))) <= p.noise_normal_error) {
+    if (med_radius[l] > 0 &&
+        2 * sigma / (med_radius[l] * std::sqrt(efficiency * static_cast<double>(ladder[l]))) <= p.noise_normal_error) {
       chosen = l;
       break;
     }
@@ -239,7 +271,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   // Where a point's own fit at the cloud's size leaves much more than the cloud's median
   // residual there (a crease or a tight bend inside its neighbourhood: bias, not noise), the
   // point takes the largest smaller size whose fit is within noise_bias_factor of it.
-  const double allowed = p.noise_bias_factor * med_residual[chosen];
+  const double allowed = p.noise_bias_factor * med_refit_residual[chosen];
 
   // 2. The refit, keeping each normal's side.
   const auto k_cloud = static_cast<std::size_t>(rep.scale_k);
@@ -251,7 +283,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     JetFit best;
     for (std::size_t l = chosen + 1; l-- > 0;) {
       const std::size_t k = std::min(static_cast<std::size_t>(ladder[l]), found);
-      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1));
+      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
       if (!f.ok) continue;
       best = f;  // the smallest size is the last resort
       if (f.residual <= allowed) break;

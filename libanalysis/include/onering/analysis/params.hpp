@@ -182,8 +182,11 @@ struct AnalysisParams {
   /// The noise amplitude is the residual of the smallest jet whose residual is at most this
   /// fraction of its radius (smaller jets follow the noise).
   double noise_resolved_ratio = 0.25;
+  /// The refit's jets weight their points by 1 - (d / R)^2 (Epanechnikov; d the distance to the
+  /// point, R the neighbourhood's radius); false: unweighted (box) jets.
+  bool noise_fit_weighted = true;
   /// The cloud's jet size: the smallest of the ladder whose expected normal error from the
-  /// noise, 2 sigma / (r sqrt(k)) radians, is at most this.
+  /// noise, 2 sigma / (r sqrt(k)) radians (weighted: as if over two thirds of k), is at most this.
   double noise_normal_error = 0.04;
   int noise_scale_samples = 2000;  ///< gated points (evenly spread by index) that choose the size
   /// A point whose fit at the cloud's size leaves a residual above this times the cloud's median
