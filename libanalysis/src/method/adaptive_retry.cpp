@@ -25,7 +25,8 @@ void retry_with_other_sizes(SearchState& s, const Eigen::Vector3d& d, const std:
   const AnalysisParams& p = s.params;
   AdaptiveK mode = retry_mode(p);
   // Under noise every size leaves a high noise score and a ragged boundary test: the full
-  // retries would try every size and resolve nothing (650 points/s at the referee's noise_high).
+  // retries would try every size and resolve nothing (567 points/s at the referee's fandisk
+  // noise_high with --features all, against 6.1k with this cut: docs/decisions.md, "Noise").
   if (mode == AdaptiveK::Full && s.noisy) mode = AdaptiveK::Gaps;
   if (mode == AdaptiveK::Off) return;
   const bool full = mode == AdaptiveK::Full;

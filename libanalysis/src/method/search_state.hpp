@@ -55,7 +55,8 @@ struct SearchState {
   Rng rng{0};
   bool boundaries = false, edges = false, corners = false;
   // The point lies in a region the noise gate found noisy (noise_refit.hpp): its normal will be
-  // refitted, and a retry cannot resolve a noise score, so only the gap retries run.
+  // refitted, a retry cannot resolve a noise score, and the noise hides creases at the one-ring's
+  // scale, so only the gap retries run and no edge or corner models are offered.
   bool noisy = false;
 
   // The neighbourhoods of the current size: Q for the one-ring, and the shape models' Q.
