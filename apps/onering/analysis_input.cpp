@@ -54,9 +54,12 @@ void print_analysis_summary(const PointAnalysis& result, const AnalysisReport& r
   if (per_status[2] > 0) std::printf(", %zu degenerate neighbourhoods", per_status[2]);
   if (result.duplicates_merged > 0) std::printf(", %zu exact duplicates merged", result.duplicates_merged);
   std::printf("\n");
-  if (report.noise_refitted > 0)
-    std::printf("noise: %zu distinct points refitted by a jet over %d neighbours (median gate %.3f)\n",
+  if (report.noise_refitted > 0) {
+    std::printf("noise: %zu distinct points refitted by a jet over %d neighbours (median gate %.3f)",
                 report.noise_refitted, report.noise_scale_k, report.noise_gate_median);
+    if (report.noise_up_k > 0) std::printf(", %zu of them over %d", report.noise_went_up, report.noise_up_k);
+    std::printf("\n");
+  }
 }
 
 void print_orientation_summary(const OrientationResult& o) {

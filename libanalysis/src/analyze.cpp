@@ -203,6 +203,8 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     report->noise_refitted = noise.refitted;
     report->noise_scale_k = noise.scale_k;
     report->noise_gate_median = noise.gate_median;
+    report->noise_went_up = noise.went_up;
+    report->noise_up_k = noise.up_k;
     report->status_count = {};
     for (PointStatus s : out.status) ++report->status_count[static_cast<std::size_t>(s)];
   }

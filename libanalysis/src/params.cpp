@@ -59,6 +59,9 @@ void AnalysisParams::validate() const {
   require(noise_normal_error > 0, "noise_normal_error", "> 0");
   require(noise_scale_samples >= 1, "noise_scale_samples", ">= 1");
   require(noise_bias_factor >= 1, "noise_bias_factor", ">= 1");
+  require(noise_up_steps >= 0 && noise_up_steps <= 64, "noise_up_steps", "in [0, 64]");
+  require(noise_up_bias > 0, "noise_up_bias", "> 0");
+  require(noise_up_region >= 1, "noise_up_region", ">= 1");
   require(confidence_noise_scale > 0, "confidence_noise_scale", "> 0");
   require(confidence_ring_scale > 0, "confidence_ring_scale", "> 0");
 }
@@ -291,6 +294,12 @@ const std::vector<Field>& fields() {
       real_field("noise_bias_factor", "-",
                  "a refitted point whose residual exceeds this x the cloud's takes a smaller size",
                  &AnalysisParams::noise_bias_factor),
+      int_field("noise_up_steps", "-", "a region without bias at the refit size takes the size this many steps up",
+                &AnalysisParams::noise_up_steps),
+      real_field("noise_up_bias", "-", "... when the slope bias, this x height bias / radius, stays under the noise error",
+                 &AnalysisParams::noise_up_bias),
+      int_field("noise_up_region", "-", "... the residual ratio's median over the point and this many neighbours",
+                &AnalysisParams::noise_up_region),
       real_field("confidence_noise_scale", "-", "confidence = exp(-e_s / this - e_p / confidence_ring_scale)",
                  &AnalysisParams::confidence_noise_scale),
       real_field("confidence_ring_scale", "-", "see confidence_noise_scale", &AnalysisParams::confidence_ring_scale),

@@ -96,10 +96,12 @@ PointSet noisy_torus(std::size_t n, double sigma, std::uint64_t seed, std::vecto
 TEST(NoiseRefit, WeightedJetsBeatBoxJetsOnACurvedNoisySurface) {
   std::vector<Eigen::Vector3d> truth;
   const PointSet ps = noisy_torus(12000, 0.008, 11, truth);
-  AnalysisParams box;
+  AnalysisParams at_size;
+  at_size.noise_up_steps = 0;  // the kernels compared at the size rule's choice alone
+  AnalysisParams box = at_size;
   box.noise_fit_weighted = false;
   AnalysisReport rw, rb;
-  const PointAnalysis weighted = analyze(ps, AnalysisParams{}, {}, &rw), boxed = analyze(ps, box, {}, &rb);
+  const PointAnalysis weighted = analyze(ps, at_size, {}, &rw), boxed = analyze(ps, box, {}, &rb);
   ASSERT_GT(rw.noise_refitted, ps.size() * 9 / 10);
   ASSERT_GT(rb.noise_refitted, ps.size() * 9 / 10);
   auto rms = [&](const PointAnalysis& a) {
@@ -114,6 +116,38 @@ TEST(NoiseRefit, WeightedJetsBeatBoxJetsOnACurvedNoisySurface) {
   EXPECT_LT(w, 0.97 * b) << "weighted " << w << " deg over " << rw.noise_scale_k << ", box " << b << " deg over "
                          << rb.noise_scale_k;
   EXPECT_GT(rw.noise_scale_k, rb.noise_scale_k) << "a weighted jet counts as two thirds of its points";
+}
+
+// noise_up_steps: on a flat noisy square no region shows bias at the larger size, so most points
+// take it, and the larger jets average more noise. Deterministic for any thread count too.
+TEST(NoiseRefit, FlatRegionsTakeTheLargerSize) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 0.004);  // spacing about 0.01
+  PointSet ps;
+  for (int i = 0; i < 10000; ++i) ps.positions.emplace_back(u(rng), u(rng), g(rng));
+  AnalysisParams stay;
+  stay.noise_up_steps = 0;
+  AnalysisReport up_report, stay_report;
+  const PointAnalysis up = analyze(ps, AnalysisParams{}, {}, &up_report), kept = analyze(ps, stay, {}, &stay_report);
+  ASSERT_GT(up_report.noise_refitted, ps.size() * 9 / 10);
+  EXPECT_EQ(stay_report.noise_went_up, 0u);
+  EXPECT_GT(up_report.noise_went_up, up_report.noise_refitted / 2);
+  EXPECT_GT(up_report.noise_up_k, up_report.noise_scale_k);
+  auto rms = [&](const PointAnalysis& a) {
+    double s2 = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const double e = test::unoriented_angle_deg(a.normals[i], Eigen::Vector3d::UnitZ());
+      s2 += e * e;
+    }
+    return std::sqrt(s2 / static_cast<double>(ps.size()));
+  };
+  const double e_up = rms(up), e_stay = rms(kept);
+  EXPECT_LT(e_up, 0.8 * e_stay) << "larger " << e_up << " deg, cloud size " << e_stay << " deg";
+  RunControl one;
+  one.threads = 1;
+  const PointAnalysis serial = analyze(ps, AnalysisParams{}, one);
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(serial.normals[i], up.normals[i]) << i;
 }
 
 TEST(NoiseRefit, StrongerNoiseTakesALargerSize) {
@@ -229,6 +263,12 @@ TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
   set_param(p, "noise_fit_weighted", "0");
   EXPECT_FALSE(p.noise_fit_weighted);
   EXPECT_THROW(set_param(p, "noise_fit_weighted", "yes"), ParameterError);
+  p = {};
+  p.noise_up_bias = 0;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.noise_up_steps = -1;
+  EXPECT_THROW(p.validate(), ParameterError);
   p = {};
   p.noise_fit_k_step = 1.0;
   EXPECT_THROW(p.validate(), ParameterError);

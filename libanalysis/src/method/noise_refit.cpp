@@ -273,25 +273,95 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   // point takes the largest smaller size whose fit is within noise_bias_factor of it.
   const double allowed = p.noise_bias_factor * med_refit_residual[chosen];
 
-  // 2. The refit, keeping each normal's side.
-  const auto k_cloud = static_cast<std::size_t>(rep.scale_k);
+  // 2. The refit, keeping each normal's side. Where the cloud's size passes the bias test, the
+  // point also fits the size noise_up_steps further up, for step 3.
+  // The ratio limit of step 3 (see there); the larger fits are made only when the samples' median
+  // ratio is within it: where it is not, no region but a few noisy ones would pass, and at high
+  // noise the larger fits (up to twice the cloud's size) would cost 1.5x the whole analysis.
+  const std::size_t up = chosen + static_cast<std::size_t>(std::max(p.noise_up_steps, 0));
+  double rho_max = 0;
+  bool try_up = p.noise_up_steps > 0 && up < L;
+  if (try_up) {
+    const double F = static_cast<double>(ladder[up]) / static_cast<double>(ladder[chosen]);
+    const double k_eff = efficiency * static_cast<double>(ladder[chosen]);
+    rho_max = std::sqrt(1 + 4 * F * (1 - 1 / (F * F)) / (p.noise_up_bias * p.noise_up_bias * k_eff));
+    col.clear();
+    for (std::size_t x = 0; x < samples; ++x)
+      if (std::isfinite(ratio[x * L + up]) && refit_residual[x * L + chosen] > 0)
+        col.push_back(refit_residual[x * L + up] / refit_residual[x * L + chosen]);
+    if (col.empty()) {
+      try_up = false;
+    } else {
+      std::nth_element(col.begin(), col.begin() + static_cast<std::ptrdiff_t>(col.size() / 2), col.end());
+      try_up = col[col.size() / 2] <= rho_max;
+    }
+  }
+  const auto k_gather = static_cast<std::size_t>(ladder[try_up ? up : chosen]);
   std::vector<std::uint8_t> refitted(members.size(), 0);
+  std::vector<float> rho(try_up ? members.size() : 0, std::numeric_limits<float>::infinity());
+  std::vector<Eigen::Vector3d> up_normal(try_up ? members.size() : 0);
   parallel_for(members.size(), part_of(control, 0.4, 1.0), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s];
-    const std::size_t found = gather(index, points, i, k_cloud, b);
+    const std::size_t found = gather(index, points, i, k_gather, b);
     JetFit best;
+    bool at_chosen = false;
     for (std::size_t l = chosen + 1; l-- > 0;) {
       const std::size_t k = std::min(static_cast<std::size_t>(ladder[l]), found);
       const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
       if (!f.ok) continue;
       best = f;  // the smallest size is the last resort
-      if (f.residual <= allowed) break;
+      if (f.residual <= allowed) {
+        at_chosen = l == chosen;
+        break;
+      }
     }
     if (!best.ok) return;
     normals[i] = best.normal.dot(normals[i]) < 0 ? Eigen::Vector3d(-best.normal) : best.normal;
     refitted[s] = 1;
+    if (try_up && at_chosen && best.residual > 0) {
+      const std::size_t k = std::min(static_cast<std::size_t>(ladder[up]), found);
+      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
+      if (f.ok) {
+        rho[s] = static_cast<float>(f.residual / best.residual);
+        up_normal[s] = f.normal.dot(normals[i]) < 0 ? Eigen::Vector3d(-f.normal) : f.normal;
+      }
+    }
   });
+  // 3. Larger where it pays. The size rule asks only what the noise needs; on flat or gently
+  // bent parts a larger jet averages more noise at no cost in bias. Going up by a factor F of
+  // points lowers the slope's noise error by about F (r grows as sqrt F); it pays while the
+  // slope bias it adds, noise_up_bias * b / r with b = sigma sqrt(rho^2 - 1) the height bias a
+  // residual ratio rho (larger / cloud size) shows, stays under sqrt(1 - 1/F^2) of the cloud
+  // size's noise error 2 sigma / (r sqrt(k_eff)): rho^2 <= 1 + 4 F (1 - 1/F^2) / (noise_up_bias^2
+  // k_eff). One point's ratio is far too noisy for that (docs/decisions.md, "Noise", "Tried"), so
+  // the test takes the median ratio over the point and its noise_up_region nearest; points that
+  // fell back to a smaller size count as infinite there (a crease nearby).
+  if (try_up) {
+    constexpr auto kNone = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> slot(m, kNone);
+    for (std::size_t s = 0; s < members.size(); ++s) slot[members[s]] = static_cast<std::uint32_t>(s);
+    const auto region = std::min(static_cast<std::size_t>(p.noise_up_region), m - 1);
+    if (region > kmax) {  // the buffers hold kmax neighbours
+      for (auto& b : buf) b = std::make_unique<Buffers>(region);
+    }
+    std::vector<std::uint8_t> take(members.size(), 0);
+    parallel_for(members.size(), control, [&](std::size_t s, int t) {
+      if (!std::isfinite(rho[s])) return;
+      Buffers& b = *buf[static_cast<std::size_t>(t)];
+      const std::size_t found = index.neighbours_of(members[s], region, b.idx.data(), b.d2.data());
+      std::size_t c = 0;
+      b.values[c++] = rho[s];
+      for (std::size_t j = 0; j < found; ++j)
+        if (slot[b.idx[j]] != kNone) b.values[c++] = rho[slot[b.idx[j]]];
+      const auto mid = static_cast<std::ptrdiff_t>(c / 2);
+      std::nth_element(b.values.begin(), b.values.begin() + mid, b.values.begin() + static_cast<std::ptrdiff_t>(c));
+      take[s] = b.values[static_cast<std::size_t>(mid)] <= rho_max;
+    });
+    for (std::size_t s = 0; s < members.size(); ++s)
+      if (take[s]) normals[members[s]] = up_normal[s], ++rep.went_up;
+    rep.up_k = ladder[up];
+  }
   for (const std::uint8_t x : refitted) rep.refitted += x;
   return rep;
 }

@@ -41,6 +41,8 @@ struct NoiseRefitReport {
   std::size_t refitted = 0;  ///< points whose normal was replaced
   int scale_k = 0;         ///< neighbours of their jet fits (0 when none was gated)
   double gate_median = 0;  ///< median gate value over the gated points
+  std::size_t went_up = 0; ///< refitted points whose region took the larger size up_k
+  int up_k = 0;            ///< that size (0 when none was tried)
 };
 
 /// The noise gate over the whole cloud (see params noise_gate_*): per point, 1 when the
@@ -55,7 +57,9 @@ std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<con
 /// empty): jet normals at one neighbourhood size chosen for the whole cloud from its noise
 /// amplitude (the smallest size of the ladder noise_fit_k_min..noise_fit_k_max whose expected
 /// normal error from the noise is at most noise_normal_error), smaller where that size's fit
-/// shows bias, with the sign of the normal they replace. Deterministic for any thread count.
+/// shows bias, larger (noise_up_steps further up the ladder) where the residuals of the region
+/// show no bias there, with the sign of the normal they replace. Deterministic for any thread
+/// count.
 NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                      std::span<const float> gate_raw, std::span<const std::uint8_t> gated,
                                      std::span<Eigen::Vector3d> normals, const AnalysisParams& p,

@@ -30,6 +30,8 @@ struct AnalysisReport {
   std::size_t noise_refitted = 0;
   int noise_scale_k = 0;
   double noise_gate_median = 0;
+  std::size_t noise_went_up = 0;  ///< of those, points whose region took the larger size noise_up_k
+  int noise_up_k = 0;
 };
 
 }  // namespace onering
