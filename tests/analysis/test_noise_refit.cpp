@@ -26,13 +26,19 @@ PointSet noisy_sphere(std::size_t n, double sigma, std::uint64_t seed) {
   return ps;
 }
 
-double rms_error_deg(const PointSet& ps, const PointAnalysis& a) {
+// The RMS unoriented angle between each analysis normal and truth(i), in degrees.
+template <class Truth>
+double rms_error_deg(const PointAnalysis& a, Truth truth) {
   double s = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const double e = test::unoriented_angle_deg(a.normals[i], ps.positions[i]);
+  for (std::size_t i = 0; i < a.normals.size(); ++i) {
+    const double e = test::unoriented_angle_deg(a.normals[i], truth(i));
     s += e * e;
   }
-  return std::sqrt(s / static_cast<double>(ps.size()));
+  return std::sqrt(s / static_cast<double>(a.normals.size()));
+}
+// ... on a sphere about the origin, whose normal is the position.
+double rms_error_deg(const PointSet& ps, const PointAnalysis& a) {
+  return rms_error_deg(a, [&](std::size_t i) { return ps.positions[i]; });
 }
 
 // The default analysis (with its report) and the same without the refit.
@@ -104,14 +110,7 @@ TEST(NoiseRefit, WeightedJetsBeatBoxJetsOnACurvedNoisySurface) {
   const PointAnalysis weighted = analyze(ps, at_size, {}, &rw), boxed = analyze(ps, box, {}, &rb);
   ASSERT_GT(rw.noise_refitted, ps.size() * 9 / 10);
   ASSERT_GT(rb.noise_refitted, ps.size() * 9 / 10);
-  auto rms = [&](const PointAnalysis& a) {
-    double s = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      const double e = test::unoriented_angle_deg(a.normals[i], truth[i]);
-      s += e * e;
-    }
-    return std::sqrt(s / static_cast<double>(ps.size()));
-  };
+  auto rms = [&](const PointAnalysis& a) { return rms_error_deg(a, [&](std::size_t i) { return truth[i]; }); };
   const double w = rms(weighted), b = rms(boxed);
   EXPECT_LT(w, 0.97 * b) << "weighted " << w << " deg over " << rw.noise_scale_k << ", box " << b << " deg over "
                          << rb.noise_scale_k;
@@ -135,12 +134,7 @@ TEST(NoiseRefit, FlatRegionsTakeTheLargerSize) {
   EXPECT_GT(up_report.noise_went_up, up_report.noise_refitted / 2);
   EXPECT_GT(up_report.noise_up_k, up_report.noise_scale_k);
   auto rms = [&](const PointAnalysis& a) {
-    double s2 = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      const double e = test::unoriented_angle_deg(a.normals[i], Eigen::Vector3d::UnitZ());
-      s2 += e * e;
-    }
-    return std::sqrt(s2 / static_cast<double>(ps.size()));
+    return rms_error_deg(a, [](std::size_t) -> Eigen::Vector3d { return Eigen::Vector3d::UnitZ(); });
   };
   const double e_up = rms(up), e_stay = rms(kept);
   EXPECT_LT(e_up, 0.8 * e_stay) << "larger " << e_up << " deg, cloud size " << e_stay << " deg";

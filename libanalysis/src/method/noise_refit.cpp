@@ -176,8 +176,8 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   if (!p.noise_refit || gated.size() != m) return rep;
   // A jet over more than noise_fit_max_share of the cloud is no longer local (and on a small
   // cloud of pure 3-D noise the sizes up to noise_fit_k_max would cost the most for nothing).
-  const auto cap = std::min(m - 1, static_cast<std::size_t>(std::max(
-                                       static_cast<double>(p.noise_fit_k_min), p.noise_fit_max_share * static_cast<double>(m))));
+  const auto cap = std::min(m - 1, static_cast<std::size_t>(std::max(static_cast<double>(p.noise_fit_k_min),
+                                                                     p.noise_fit_max_share * static_cast<double>(m))));
   const std::vector<int> ladder = jet_ladder(p, cap);
   if (ladder.empty()) return rep;
   const int threads = thread_count(control);
@@ -227,13 +227,19 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   std::vector<double> med_ratio(L, std::numeric_limits<double>::infinity()), med_residual(L, 0.0),
       med_refit_residual(L, 0.0), med_radius(L, 0.0), col;
   col.reserve(samples);
-  auto median_of = [&](std::size_t l, auto value) {
+  // The median of value(s) over the samples s that `use`; NaN when none does.
+  auto median_over = [&](auto use, auto value) {
     col.clear();
     for (std::size_t s = 0; s < samples; ++s)
-      if (std::isfinite(ratio[s * L + l])) col.push_back(value(s * L + l));
+      if (use(s)) col.push_back(value(s));
     if (col.empty()) return std::numeric_limits<double>::quiet_NaN();
     std::nth_element(col.begin(), col.begin() + static_cast<std::ptrdiff_t>(col.size() / 2), col.end());
     return col[col.size() / 2];
+  };
+  // ... of value(s * L + l) over the samples fitted at size l.
+  auto median_of = [&](std::size_t l, auto value) {
+    return median_over([&](std::size_t s) { return std::isfinite(ratio[s * L + l]); },
+                       [&](std::size_t s) { return value(s * L + l); });
   };
   for (std::size_t l = 0; l < L; ++l) {
     med_ratio[l] = median_of(l, [&](std::size_t x) { return ratio[x]; });
@@ -274,10 +280,10 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   const double allowed = p.noise_bias_factor * med_refit_residual[chosen];
 
   // 2. The refit, keeping each normal's side. Where the cloud's size passes the bias test, the
-  // point also fits the size noise_up_steps further up, for step 3.
-  // The ratio limit of step 3 (see there); the larger fits are made only when the samples' median
-  // ratio is within it: where it is not, no region but a few noisy ones would pass, and at high
-  // noise the larger fits (up to twice the cloud's size) would cost 1.5x the whole analysis.
+  // point also fits the size noise_up_steps further up, for step 3, but only when the samples'
+  // median ratio of the two is within step 3's limit (see there): where it is not, no region but
+  // a few noisy ones would pass, and at high noise the larger fits (up to twice the cloud's size)
+  // would cost 1.5x the whole analysis.
   const std::size_t up = chosen + static_cast<std::size_t>(std::max(p.noise_up_steps, 0));
   double rho_max = 0;
   bool try_up = p.noise_up_steps > 0 && up < L;
@@ -285,21 +291,20 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     const double F = static_cast<double>(ladder[up]) / static_cast<double>(ladder[chosen]);
     const double k_eff = efficiency * static_cast<double>(ladder[chosen]);
     rho_max = std::sqrt(1 + 4 * F * (1 - 1 / (F * F)) / (p.noise_up_bias * p.noise_up_bias * k_eff));
-    col.clear();
-    for (std::size_t x = 0; x < samples; ++x)
-      if (std::isfinite(ratio[x * L + up]) && refit_residual[x * L + chosen] > 0)
-        col.push_back(refit_residual[x * L + up] / refit_residual[x * L + chosen]);
-    if (col.empty()) {
-      try_up = false;
-    } else {
-      std::nth_element(col.begin(), col.begin() + static_cast<std::ptrdiff_t>(col.size() / 2), col.end());
-      try_up = col[col.size() / 2] <= rho_max;
-    }
+    // Samples whose fit at the cloud's size is exact carry no ratio.
+    const double sample_rho = median_over(
+        [&](std::size_t x) { return std::isfinite(ratio[x * L + up]) && refit_residual[x * L + chosen] > 0; },
+        [&](std::size_t x) { return refit_residual[x * L + up] / refit_residual[x * L + chosen]; });
+    try_up = sample_rho <= rho_max;  // false for NaN (no sample)
   }
   const auto k_gather = static_cast<std::size_t>(ladder[try_up ? up : chosen]);
   std::vector<std::uint8_t> refitted(members.size(), 0);
   std::vector<float> rho(try_up ? members.size() : 0, std::numeric_limits<float>::infinity());
   std::vector<Eigen::Vector3d> up_normal(try_up ? members.size() : 0);
+  // A fitted normal on the side of the analysis normal `ref`.
+  auto on_side_of = [](const Eigen::Vector3d& x, const Eigen::Vector3d& ref) {
+    return x.dot(ref) < 0 ? Eigen::Vector3d(-x) : x;
+  };
   parallel_for(members.size(), part_of(control, 0.4, 1.0), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s];
@@ -317,14 +322,14 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
       }
     }
     if (!best.ok) return;
-    normals[i] = best.normal.dot(normals[i]) < 0 ? Eigen::Vector3d(-best.normal) : best.normal;
+    normals[i] = on_side_of(best.normal, normals[i]);
     refitted[s] = 1;
     if (try_up && at_chosen && best.residual > 0) {
       const std::size_t k = std::min(static_cast<std::size_t>(ladder[up]), found);
       const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
       if (f.ok) {
         rho[s] = static_cast<float>(f.residual / best.residual);
-        up_normal[s] = f.normal.dot(normals[i]) < 0 ? Eigen::Vector3d(-f.normal) : f.normal;
+        up_normal[s] = on_side_of(f.normal, normals[i]);
       }
     }
   });
