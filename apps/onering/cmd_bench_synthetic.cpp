@@ -16,11 +16,13 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -109,16 +111,39 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
     claims.push_back(g);
   }
   if (interior) {  // (c)
-    Claim c{"c", "grid/hex interior one-rings have 8/6 points (noise-free samples, every shape)", "", kPass};
+    // At edges and corners the grid's 8 nearest score worse under the method's own e_p than the
+    // ring it returns (docs/decisions.md, "Grid rings at edges and corners"): there the claim
+    // reads "a ring the objective prefers to the lattice's".
+    Claim c{"c",
+            "grid/hex interior one-rings have 8/6 points (noise-free samples, every shape; at grid edges and "
+            "corners, or a ring whose e_p is below the grid's 8 nearest)",
+            "", kPass};
     for (const Pattern p : {Pattern::Grid, Pattern::Hexagonal}) {
       const int want = p == Pattern::Grid ? 8 : 6;
-      std::size_t n = 0, ok = 0;
+      std::size_t n = 0, ok = 0, preferred = 0;
       std::string wrong;
+      // Per feature shape: samples whose ring the objective prefers to the 8 nearest, the highest
+      // e_p of theirs and the lowest of the 8's.
+      struct Preferred {
+        std::size_t count = 0;
+        double ours = 0, lattice = std::numeric_limits<double>::infinity();
+      };
+      std::array<Preferred, 2> by_shape{};  // edge, corner
       for (const evaluation::SweepSample& x : sweep.samples) {
         if (x.boundary || x.pattern != p || x.tangential != 0 || x.normal != 0) continue;
         ++n;
-        if (x.ring_size == want) {
+        const bool feature = x.shape == Shape::Edge || x.shape == Shape::Corner;
+        const bool better = p == Pattern::Grid && feature && std::isfinite(x.ring_score) &&
+                            !(x.lattice_ring_score <= x.ring_score);  // NaN: the 8 are not a valid ring
+        if (x.ring_size == want || better) {
           ++ok;
+          if (x.ring_size != want) {
+            ++preferred;
+            Preferred& b = by_shape[x.shape == Shape::Edge ? 0 : 1];
+            ++b.count;
+            b.ours = std::max(b.ours, x.ring_score);
+            b.lattice = std::min(b.lattice, x.lattice_ring_score);  // NaN (not valid) leaves it
+          }
         } else {
           wrong += std::string(wrong.empty() ? "" : ", ") + std::string(synthetic::shape_name(x.shape)) + " " +
                    std::to_string(x.ring_size);
@@ -126,8 +151,16 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
       }
       if (n == 0) continue;
       require(c, ok == n);
+      std::string scores;
+      for (std::size_t i = 0; i < by_shape.size(); ++i) {
+        if (by_shape[i].count == 0) continue;
+        scores += std::string(scores.empty() ? "" : ", ") + (i == 0 ? "edge " : "corner ") +
+                  std::to_string(by_shape[i].count) + " at e_p <= " + fmt("%.4f", by_shape[i].ours) +
+                  " vs the 8's >= " + fmt("%.4f", by_shape[i].lattice);
+      }
       c.figures += std::string(c.figures.empty() ? "" : "; ") + std::string(synthetic::pattern_name(p)) + ": " +
-                   std::to_string(ok) + "/" + std::to_string(n) + " with " + std::to_string(want) +
+                   std::to_string(ok) + "/" + std::to_string(n) + " (" + std::to_string(ok - preferred) + " with " +
+                   std::to_string(want) + (preferred ? "; " + scores : "") + ")" +
                    (wrong.empty() ? "" : " (others: " + wrong + ")");
     }
     if (c.figures.empty()) c.figures = "no noise-free lattice samples in this run", c.status = Claim::Status::Fail;

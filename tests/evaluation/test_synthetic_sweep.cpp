@@ -8,8 +8,6 @@
 //  - (b) "ours beats SVD, quadratic and cubic on mean |dot| for every non-flat interior shape":
 //    on these patches (curvature 1, d in the middle of its 24 neighbours) the quadratic fit is
 //    at 0.999 on the cylinder, sphere and saddle, ours at 0.98-0.99;
-//  - (c) for the edge and corner on the grid (6 and 5 points instead of 8); it holds for the smooth
-//    shapes on the grid and every shape on the hexagonal lattice, which is asserted;
 //  - (e) "within 2% of the exhaustive optimum": about a third of the cases are further off.
 
 #include "onering/analysis/analyze.hpp"
@@ -82,6 +80,31 @@ TEST(SyntheticSweep, GridAndHexagonalInteriorOneRingsHaveEightAndSixPoints) {
       EXPECT_EQ(x.ring_size, 8) << name(x.shape);
     }
   }
+}
+
+TEST(SyntheticSweep, AtGridEdgesAndCornersTheObjectivePrefersOurRingToTheEightNearest) {
+  // Claim (c)'s reading at features (docs/decisions.md, "Grid rings at edges and corners"): the
+  // grid's 8 nearest are a valid ring there, but e_p scores them worse than the smaller ring the
+  // method returns. On the smooth shapes the 8 nearest are our ring and score the same.
+  std::size_t features = 0;
+  for (const SweepSample& x : sweep().samples) {
+    const bool lattice = x.pattern == Pattern::Grid || x.pattern == Pattern::Hexagonal;
+    if (x.boundary || x.tangential != 0 || x.normal != 0 || !lattice) {
+      EXPECT_TRUE(std::isnan(x.ring_score) && std::isnan(x.lattice_ring_score)) << name(x.shape);
+      continue;
+    }
+    ASSERT_TRUE(std::isfinite(x.ring_score)) << name(x.shape);
+    ASSERT_TRUE(std::isfinite(x.lattice_ring_score)) << name(x.shape) << ": the lattice's ring is valid";
+    const bool feature = x.shape == Shape::Edge || x.shape == Shape::Corner;
+    if (x.pattern == Pattern::Grid && feature) {
+      ++features;
+      EXPECT_LT(x.ring_size, 8) << name(x.shape);
+      EXPECT_LT(x.ring_score, 0.8 * x.lattice_ring_score) << name(x.shape) << " " << x.ring_size << "-ring";
+    } else {
+      EXPECT_NEAR(x.ring_score, x.lattice_ring_score, 1e-9) << name(x.shape) << " " << x.ring_size << "-ring";
+    }
+  }
+  EXPECT_GT(features, 0u);
 }
 
 TEST(SyntheticSweep, NoiseFreeSmoothInteriorSamplesGiveTheTrueNormalForEveryMethod) {

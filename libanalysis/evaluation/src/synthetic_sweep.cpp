@@ -1,6 +1,7 @@
 // The known-surface sweep of section 7.1 (figures 6 and 7) and the stage timings of table 2.
 #include "onering/evaluation/synthetic_sweep.hpp"
 
+#include "onering/analysis/ring_score.hpp"
 #include "onering/core/error.hpp"
 #include "onering/evaluation/baselines.hpp"
 
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <string>
 
@@ -25,6 +27,24 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 void check(bool ok, const std::string& what) {
   if (!ok) throw ParameterError("synthetic sweep: " + what);
+}
+
+// e_p of `ring` (indices into Q) ordered about `normal`, scored as the method scores the chosen
+// candidate of class `found`: a feature's ring unfolded onto its faces, a smooth one projected.
+// NaN when the ring is not valid under the normal.
+double ring_score_as_chosen(const Neighbourhood& q, RingMembers ring, const Eigen::Vector3d& normal, ShapeClass found,
+                            const AnalysisParams& params) {
+  TangentProjection proj;
+  proj.project(q, normal);
+  std::sort(ring.begin(), ring.end(), [&](int a, int b) {
+    return proj.angle[static_cast<std::size_t>(a)] < proj.angle[static_cast<std::size_t>(b)];
+  });
+  std::vector<int> scratch;
+  if (ring.size() < 3 || !ring_is_valid_under(q, proj, ring, scratch)) return std::numeric_limits<double>::quiet_NaN();
+  if (found != ShapeClass::Edge && found != ShapeClass::Corner) return ring_score(proj, ring, params).total;
+  TangentProjection unfolded;
+  unfold_ring(q, ring, unfolded);
+  return ring_score(unfolded, ring, params).total;
 }
 
 template <class T>
@@ -137,6 +157,21 @@ SweepResult run_synthetic_sweep(const SweepParams& params, const RunControl& con
         x.status = r.status;
         x.ring_size = static_cast<int>(r.ring.size());
         x.confidence = r.confidence;
+        const bool lattice = x.pattern == Pattern::Grid || x.pattern == Pattern::Hexagonal;
+        if (lattice && !x.boundary && x.tangential == 0 && x.normal == 0 && r.ring.size() >= 3) {
+          const std::size_t want = x.pattern == Pattern::Grid ? 8 : 6;
+          Neighbourhood q;
+          q.assign(
+              patch.d,
+              std::span(patch.neighbours)
+                  .first(std::min<std::size_t>(patch.neighbours.size(), static_cast<std::size_t>(params.analysis.k))),
+              params.analysis);
+          RingMembers nearest;
+          for (std::size_t j = 0; j < want && j < q.size(); ++j) nearest.push_back(static_cast<int>(j));
+          x.ring_score =
+              ring_score_as_chosen(q, RingMembers(r.ring.begin(), r.ring.end()), r.normal, r.shape, params.analysis);
+          x.lattice_ring_score = ring_score_as_chosen(q, nearest, r.normal, r.shape, params.analysis);
+        }
         for (const auto& [m, b] :
              {std::pair{Method::Svd, BaselineMethod::Svd}, std::pair{Method::Quadratic, BaselineMethod::Quadratic},
               std::pair{Method::Cubic, BaselineMethod::Cubic}}) {

@@ -28,6 +28,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -98,7 +99,14 @@ struct SweepSample {
   PointStatus status = PointStatus::Ok;
   int ring_size = 0;      ///< our one-ring's size
   double confidence = 0;  ///< ours
-  StageTimes stages;      ///< our stage times (SweepParams::measure_stages), seconds
+  /// Noise-free grid and hexagonal interior samples only (claim (c)), NaN elsewhere: e_p of our
+  /// ring and of the lattice's own ring (d's 8 or 6 nearest), ordered about our normal and scored
+  /// as the method scores the chosen candidate: unfolded when ours is an edge or corner
+  /// (docs/decisions.md, "One-ring score at features"), projected otherwise. The lattice ring's
+  /// is NaN also when it is not valid under our normal.
+  double ring_score = std::numeric_limits<double>::quiet_NaN();
+  double lattice_ring_score = std::numeric_limits<double>::quiet_NaN();
+  StageTimes stages;  ///< our stage times (SweepParams::measure_stages), seconds
 };
 
 struct SweepResult {
