@@ -94,7 +94,12 @@ endif()
 target_compile_definitions(onering_cli_tests PRIVATE ONERING_CLI="$<TARGET_FILE:onering>")
 target_link_libraries(onering_cli_tests PRIVATE onering_test_support GTest::gtest_main onering_warnings)
 add_dependencies(onering_cli_tests onering)
-gtest_discover_tests(onering_cli_tests DISCOVERY_TIMEOUT 60)
+# CleanSphere holds every command to issue 14's 60 s for 60k points, a wall-clock budget: `smooth`
+# (11 analyses) takes about 46 s alone on the 2-core machine and 80 s beside another test, so
+# those cases run alone.
+gtest_discover_tests(onering_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-Commands/CleanSphere.*")
+gtest_discover_tests(onering_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Commands/CleanSphere.*"
+                     PROPERTIES RUN_SERIAL TRUE)
 
 # find_package(onering COMPONENTS ...) from a separate project, against an installed copy.
 add_test(NAME Package.FindPackageFromASeparateProject

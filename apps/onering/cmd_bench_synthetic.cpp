@@ -251,7 +251,10 @@ void write_samples(const std::filesystem::path& dir, const evaluation::SweepResu
   CsvFile csv(
       dir / "samples.csv",
       "shape,pattern,position,tangential,normal,repeat,seed,points,method,abs_dot,seconds,truth,found,ring_size,"
-      "status,confidence");
+      "status,confidence,ring_score,lattice_ring_score",
+      "# ring_score, lattice_ring_score: e_p of our ring and of the lattice's 8 / 6 nearest (noise-free grid and "
+      "hexagonal interior samples; claim (c))\n");
+  auto score = [](double v) { return std::isfinite(v) ? g6(v) : std::string(); };
   for (const evaluation::SweepSample& x : r.samples)
     for (const Method m : evaluation::kMethods) {
       const auto i = static_cast<std::size_t>(m);
@@ -260,7 +263,7 @@ void write_samples(const std::filesystem::path& dir, const evaluation::SweepResu
               g6(x.tangential), g6(x.normal), x.repeat, x.seed, x.points, evaluation::method_name(m), g6(x.dot[i]),
               g6(x.seconds[i]), class_name(x.truth), ours ? class_name(x.found) : "",
               ours ? std::to_string(x.ring_size) : "", ours ? std::string(status_name(x.status)) : "",
-              ours ? g6(x.confidence) : "");
+              ours ? g6(x.confidence) : "", ours ? score(x.ring_score) : "", ours ? score(x.lattice_ring_score) : "");
     }
   csv.close();
 }
