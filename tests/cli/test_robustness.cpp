@@ -65,10 +65,18 @@ std::string slurp(const fs::path& p) {
   return fs::exists(p, ec) ? test::read_file(p) : std::string();
 }
 
+// The default deadline of run_tool: well past the contract's 60 s, and 10x that under ASan + UBSan,
+// where the same work takes 20-25x as long (check_contract).
+#ifdef ONERING_SANITIZED_BUILD
+constexpr double kDeadline = 900;
+#else
+constexpr double kDeadline = 90;
+#endif
+
 /// Runs onering ARGS with stdout/stderr to files in `logs`. After `signal_after` seconds (< 0:
 /// never) sends `sig`; kills the process after `deadline` seconds.
-ToolRun run_tool(const std::vector<std::string>& args, const fs::path& logs, double deadline = 90,
-             double signal_after = -1, int sig = SIGINT) {
+ToolRun run_tool(const std::vector<std::string>& args, const fs::path& logs, double deadline = kDeadline,
+                 double signal_after = -1, int sig = SIGINT) {
   const fs::path out = logs / "stdout.txt", err = logs / "stderr.txt";
   std::vector<std::string> argv_s{ONERING_CLI};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -319,9 +327,13 @@ void check_contract(const Command& c, const fs::path& input, const fs::path& out
   ASSERT_EQ(r.signal, 0) << what << ": killed by signal " << r.signal << "\n" << r.err;
   ASSERT_TRUE(r.code == 0 || r.code == 1) << what << ": exit " << r.code << "\nstderr: " << r.err;
   // 60 s on this machine: the wall clock, or, when other jobs share the cores, the CPU time (the
-  // wall clock of an idle machine is at most about that).
+  // wall clock of an idle machine is at most about that). The budget is the release build's: under
+  // ASan + UBSan the same work takes 20-25x as long (smooth on 2000 random points: 3.2 s, 75 s),
+  // so the sanitizer run checks everything but the time (run_tool's deadline still catches a hang).
+#ifndef ONERING_SANITIZED_BUILD
   EXPECT_TRUE(r.seconds < 60.0 || r.cpu_seconds < 60.0) << what << ": " << r.seconds << " s, " << r.cpu_seconds
                                                         << " s of CPU";
+#endif
   if (r.code == 1) {
     const auto l = lines_of(r.err);
     ASSERT_EQ(l.size(), 1u) << what << ": stderr must be one line:\n" << r.err;
