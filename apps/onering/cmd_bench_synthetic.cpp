@@ -125,10 +125,11 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
       // Per feature shape: samples whose ring the objective prefers to the 8 nearest, the highest
       // e_p of theirs and the lowest of the 8's.
       struct Preferred {
+        Shape shape;
         std::size_t count = 0;
         double ours = 0, lattice = std::numeric_limits<double>::infinity();
       };
-      std::array<Preferred, 2> by_shape{};  // edge, corner
+      std::array<Preferred, 2> by_shape{{{Shape::Edge}, {Shape::Corner}}};
       for (const evaluation::SweepSample& x : sweep.samples) {
         if (x.boundary || x.pattern != p || x.tangential != 0 || x.normal != 0) continue;
         ++n;
@@ -139,7 +140,8 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
           ++ok;
           if (x.ring_size != want) {
             ++preferred;
-            Preferred& b = by_shape[x.shape == Shape::Edge ? 0 : 1];
+            Preferred& b = *std::find_if(by_shape.begin(), by_shape.end(),
+                                         [&](const Preferred& f) { return f.shape == x.shape; });
             ++b.count;
             b.ours = std::max(b.ours, x.ring_score);
             b.lattice = std::min(b.lattice, x.lattice_ring_score);  // NaN (not valid) leaves it
@@ -152,11 +154,11 @@ std::vector<Claim> check_claims(const evaluation::SweepResult& sweep, const std:
       if (n == 0) continue;
       require(c, ok == n);
       std::string scores;
-      for (std::size_t i = 0; i < by_shape.size(); ++i) {
-        if (by_shape[i].count == 0) continue;
-        scores += std::string(scores.empty() ? "" : ", ") + (i == 0 ? "edge " : "corner ") +
-                  std::to_string(by_shape[i].count) + " at e_p <= " + fmt("%.4f", by_shape[i].ours) +
-                  " vs the 8's >= " + fmt("%.4f", by_shape[i].lattice);
+      for (const Preferred& f : by_shape) {
+        if (f.count == 0) continue;
+        scores += std::string(scores.empty() ? "" : ", ") + std::string(synthetic::shape_name(f.shape)) + " " +
+                  std::to_string(f.count) + " at e_p <= " + fmt("%.4f", f.ours) + " vs the 8's >= " +
+                  fmt("%.4f", f.lattice);
       }
       c.figures += std::string(c.figures.empty() ? "" : "; ") + std::string(synthetic::pattern_name(p)) + ": " +
                    std::to_string(ok) + "/" + std::to_string(n) + " (" + std::to_string(ok - preferred) + " with " +

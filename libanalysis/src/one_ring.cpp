@@ -59,6 +59,15 @@ double ccw_angle(double a, double b) {
   return d > 0 ? (d > kTwoPi ? d - kTwoPi : d) : d + kTwoPi;
 }
 
+void order_by_angle(const TangentProjection& proj, RingMembers& ring) {
+  std::sort(ring.begin(), ring.end(), [&](int a, int b) {
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    if (proj.angle[ua] != proj.angle[ub]) return proj.angle[ua] < proj.angle[ub];
+    if (proj.radius[ua] != proj.radius[ub]) return proj.radius[ua] < proj.radius[ub];
+    return a < b;
+  });
+}
+
 void ring_from_projection(const Neighbourhood& q, const TangentProjection& proj, const AnalysisParams& params,
                           RingMembers& ring, std::vector<int>& scratch) {
   const std::size_t k = q.size();
@@ -98,11 +107,7 @@ void ring_from_projection(const Neighbourhood& q, const TangentProjection& proj,
   }
   if (!scratch.empty()) {
     ring.insert(ring.end(), scratch.begin(), scratch.end());
-    std::sort(ring.begin(), ring.end(), [&](int a, int b) {
-      const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-      if (proj.angle[ua] != proj.angle[ub]) return proj.angle[ua] < proj.angle[ub];
-      return proj.radius[ua] < proj.radius[ub];
-    });
+    order_by_angle(proj, ring);
   }
 }
 

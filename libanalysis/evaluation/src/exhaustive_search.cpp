@@ -5,6 +5,7 @@
 #include "onering/analysis/analyze.hpp"
 #include "onering/analysis/local_frame.hpp"
 #include "onering/analysis/normal_from_ring.hpp"
+#include "onering/analysis/one_ring.hpp"
 #include "onering/analysis/ring_score.hpp"
 #include "onering/analysis/shape_models.hpp"
 #include "onering/core/error.hpp"
@@ -32,16 +33,6 @@ using Clock = std::chrono::steady_clock;
 
 void check(bool ok, const std::string& what) {
   if (!ok) throw ParameterError(what);
-}
-
-// Sorts `ring` by angle under `proj` (ties by radius, then index), as ring_from_projection orders a ring.
-void order_by_angle(const TangentProjection& proj, RingMembers& ring) {
-  std::sort(ring.begin(), ring.end(), [&](int a, int b) {
-    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-    if (proj.angle[ua] != proj.angle[ub]) return proj.angle[ua] < proj.angle[ub];
-    if (proj.radius[ua] != proj.radius[ub]) return proj.radius[ua] < proj.radius[ub];
-    return a < b;
-  });
 }
 
 // The normal of the plane through d that fits the members best: the smallest singular vector of

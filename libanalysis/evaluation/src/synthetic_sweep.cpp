@@ -1,6 +1,7 @@
 // The known-surface sweep of section 7.1 (figures 6 and 7) and the stage timings of table 2.
 #include "onering/evaluation/synthetic_sweep.hpp"
 
+#include "onering/analysis/one_ring.hpp"
 #include "onering/analysis/ring_score.hpp"
 #include "onering/core/error.hpp"
 #include "onering/evaluation/baselines.hpp"
@@ -36,15 +37,32 @@ double ring_score_as_chosen(const Neighbourhood& q, RingMembers ring, const Eige
                             const AnalysisParams& params) {
   TangentProjection proj;
   proj.project(q, normal);
-  std::sort(ring.begin(), ring.end(), [&](int a, int b) {
-    return proj.angle[static_cast<std::size_t>(a)] < proj.angle[static_cast<std::size_t>(b)];
-  });
+  order_by_angle(proj, ring);
   std::vector<int> scratch;
   if (ring.size() < 3 || !ring_is_valid_under(q, proj, ring, scratch)) return std::numeric_limits<double>::quiet_NaN();
   if (found != ShapeClass::Edge && found != ShapeClass::Corner) return ring_score(proj, ring, params).total;
   TangentProjection unfolded;
   unfold_ring(q, ring, unfolded);
   return ring_score(unfolded, ring, params).total;
+}
+
+// Claim (c)'s figures: on a noise-free interior lattice sample, e_p of the returned ring and of
+// the lattice's own (the 8 or 6 nearest), both under the returned normal. Q is rebuilt here, as
+// the analysis does not hand its own out; only the 36 such samples of a full run pay for it.
+void score_lattice_rings(const synthetic::Patch& patch, const PointResult& r, const AnalysisParams& params,
+                         SweepSample& x) {
+  const bool lattice = x.pattern == Pattern::Grid || x.pattern == Pattern::Hexagonal;
+  if (!lattice || x.boundary || x.tangential != 0 || x.normal != 0 || r.ring.size() < 3) return;
+  const std::size_t want = x.pattern == Pattern::Grid ? 8 : 6;
+  Neighbourhood q;
+  q.assign(patch.d,
+           std::span(patch.neighbours)
+               .first(std::min<std::size_t>(patch.neighbours.size(), static_cast<std::size_t>(params.k))),
+           params);
+  RingMembers nearest;
+  for (std::size_t j = 0; j < want && j < q.size(); ++j) nearest.push_back(static_cast<int>(j));
+  x.ring_score = ring_score_as_chosen(q, RingMembers(r.ring.begin(), r.ring.end()), r.normal, r.shape, params);
+  x.lattice_ring_score = ring_score_as_chosen(q, nearest, r.normal, r.shape, params);
 }
 
 template <class T>
@@ -157,21 +175,7 @@ SweepResult run_synthetic_sweep(const SweepParams& params, const RunControl& con
         x.status = r.status;
         x.ring_size = static_cast<int>(r.ring.size());
         x.confidence = r.confidence;
-        const bool lattice = x.pattern == Pattern::Grid || x.pattern == Pattern::Hexagonal;
-        if (lattice && !x.boundary && x.tangential == 0 && x.normal == 0 && r.ring.size() >= 3) {
-          const std::size_t want = x.pattern == Pattern::Grid ? 8 : 6;
-          Neighbourhood q;
-          q.assign(
-              patch.d,
-              std::span(patch.neighbours)
-                  .first(std::min<std::size_t>(patch.neighbours.size(), static_cast<std::size_t>(params.analysis.k))),
-              params.analysis);
-          RingMembers nearest;
-          for (std::size_t j = 0; j < want && j < q.size(); ++j) nearest.push_back(static_cast<int>(j));
-          x.ring_score =
-              ring_score_as_chosen(q, RingMembers(r.ring.begin(), r.ring.end()), r.normal, r.shape, params.analysis);
-          x.lattice_ring_score = ring_score_as_chosen(q, nearest, r.normal, r.shape, params.analysis);
-        }
+        score_lattice_rings(patch, r, params.analysis, x);
         for (const auto& [m, b] :
              {std::pair{Method::Svd, BaselineMethod::Svd}, std::pair{Method::Quadratic, BaselineMethod::Quadratic},
               std::pair{Method::Cubic, BaselineMethod::Cubic}}) {

@@ -26,6 +26,10 @@ bool same_members(const RingMembers& a, const RingMembers& b);
 /// Counter-clockwise angle from direction angle a to direction angle b, in (0, 2 pi].
 double ccw_angle(double a, double b);
 
+/// Sorts `ring` counter-clockwise by angle under `proj`; ties (members on one ray from d) by
+/// radius, then index, so the order never depends on the sort's internals.
+void order_by_angle(const TangentProjection& proj, RingMembers& ring);
+
 /// Builds the dense one-ring of section 4 from a projection of Q: params.wedges equal wedges, the
 /// closest point of each (params.wedge_distance), then every point of Q that falls strictly inside
 /// the ring is added (figure 3c). Points projecting onto d are never members.
