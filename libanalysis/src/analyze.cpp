@@ -82,6 +82,7 @@ PointResult analyze_neighbourhood(const Eigen::Vector3d& d, std::span<const Eige
   method::SearchState search(params);
   PointResult r;
   method::analyse_point(search, d, neighbours, point_seed, r, times);
+  method::refit_noisy_neighbourhood(d, neighbours, params, r);
   return r;
 }
 

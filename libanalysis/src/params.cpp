@@ -62,6 +62,8 @@ void AnalysisParams::validate() const {
   require(noise_up_steps >= 0 && noise_up_steps <= 64, "noise_up_steps", "in [0, 64]");
   require(noise_up_bias > 0, "noise_up_bias", "> 0");
   require(noise_up_region >= 1, "noise_up_region", ">= 1");
+  require(noise_point_gate_threshold >= 0, "noise_point_gate_threshold", ">= 0");
+  require(noise_point_feature_ratio >= 0, "noise_point_feature_ratio", ">= 0");
   require(confidence_noise_scale > 0, "confidence_noise_scale", "> 0");
   require(confidence_ring_scale > 0, "confidence_ring_scale", "> 0");
 }
@@ -300,6 +302,12 @@ const std::vector<Field>& fields() {
                  &AnalysisParams::noise_up_bias),
       int_field("noise_up_region", "-", "... the residual ratio's median over the point and this many neighbours",
                 &AnalysisParams::noise_up_region),
+      real_field("noise_point_gate_threshold", "-",
+                 "a single neighbourhood (no cloud) takes a jet normal over Q when its gate value exceeds this",
+                 &AnalysisParams::noise_point_gate_threshold),
+      real_field("noise_point_feature_ratio", "-",
+                 "... unless its edge or corner scores below this x the jet's residual / mean distance",
+                 &AnalysisParams::noise_point_feature_ratio),
       real_field("confidence_noise_scale", "-", "confidence = exp(-e_s / this - e_p / confidence_ring_scale)",
                  &AnalysisParams::confidence_noise_scale),
       real_field("confidence_ring_scale", "-", "see confidence_noise_scale", &AnalysisParams::confidence_ring_scale),

@@ -4,6 +4,7 @@
 #include "onering/analysis/analyze.hpp"
 #include "onering/core/error.hpp"
 #include "onering/core/rng.hpp"
+#include "onering/evaluation/synthetic.hpp"
 
 #include "test_support.hpp"
 
@@ -273,4 +274,85 @@ TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
 }
 
 }  // namespace
+// A single neighbourhood (analyze_neighbourhood): the gate looks at the point alone and the jet
+// is over Q. The sweep's setting: k = shape_k = 24, every feature model, curvature 1.
+struct SingleNeighbourhood {
+  double dot_with = 0, dot_without = 0;  // mean |dot| with the true normal
+  double class_with = 0, class_without = 0;  // share of the expected class
+  double same = 0;  // share whose normal and class the refit left as they were
+};
+SingleNeighbourhood single_neighbourhoods(synthetic::Shape shape, double normal_noise, bool boundary = false) {
+  AnalysisParams on;
+  on.k = on.shape_k = 24;
+  on.features = Features::All;
+  AnalysisParams off = on;
+  off.noise_refit = false;
+  SingleNeighbourhood out;
+  int n = 0;
+  for (const synthetic::Pattern pat : synthetic::kPatterns)
+    for (std::uint64_t seed = 1; seed <= 12; ++seed, ++n) {
+      const synthetic::Patch patch = synthetic::make_patch(
+          synthetic::sample_params(shape, pat, 1.0, 0.0, normal_noise, 24, seed * 7919 + 1, boundary));
+      const PointResult a = analyze_neighbourhood(patch.d, patch.neighbours, on, seed);
+      const PointResult b = analyze_neighbourhood(patch.d, patch.neighbours, off, seed);
+      out.dot_with += std::abs(a.normal.dot(patch.normal));
+      out.dot_without += std::abs(b.normal.dot(patch.normal));
+      out.class_with += a.shape == patch.label;
+      out.class_without += b.shape == patch.label;
+      out.same += a.normal == b.normal && a.shape == b.shape;
+    }
+  for (double* v : {&out.dot_with, &out.dot_without, &out.class_with, &out.class_without, &out.same}) *v /= n;
+  return out;
+}
+
+TEST(NoiseRefit, ASingleNoisyNeighbourhoodTakesTheJetNormalAndItsShape) {
+  // Normal noise 0.6 (section 7.1's scale): the one-ring normals are off by 6-13 degrees on
+  // average, the jet over the 24 neighbours by under 2; the smooth models pick the right shape
+  // more often at the better normal.
+  for (const synthetic::Shape s : {synthetic::Shape::Flat, synthetic::Shape::Cylinder, synthetic::Shape::Sphere,
+                                   synthetic::Shape::Saddle}) {
+    const SingleNeighbourhood r = single_neighbourhoods(s, 0.6);
+    const std::string name(synthetic::shape_name(s));
+    EXPECT_GT(r.dot_with, 0.998) << name;
+    EXPECT_GT(r.dot_with, r.dot_without) << name;
+    EXPECT_GE(r.class_with, r.class_without) << name;
+    EXPECT_LT(r.same, 0.5) << name;  // the refit did run
+  }
+  // At a boundary the one-ring is half a ring, and its normal suffers most.
+  for (const synthetic::Shape s : {synthetic::Shape::Flat, synthetic::Shape::Cylinder, synthetic::Shape::Sphere}) {
+    const SingleNeighbourhood r = single_neighbourhoods(s, 0.6, true);
+    const std::string name(synthetic::shape_name(s));
+    EXPECT_GT(r.dot_with, 0.98) << name << " boundary";
+    EXPECT_GT(r.dot_with, r.dot_without + 0.05) << name << " boundary";
+  }
+}
+
+TEST(NoiseRefit, ASingleCleanNeighbourhoodKeepsItsNormalAndShape) {
+  // Noise-free: the smooth shapes do not open the gate, and the clean edges and corners, which do
+  // (a quadric cannot follow a crease), pass the bias test: every result is the search's own.
+  for (const synthetic::Shape s : synthetic::kShapes) {
+    const SingleNeighbourhood r = single_neighbourhoods(s, 0.0);
+    EXPECT_EQ(r.same, 1.0) << synthetic::shape_name(s);
+  }
+}
+
+TEST(NoiseRefit, ASingleNeighbourhoodIsLeftAloneWithTheRefitOff) {
+  // The switch is the cloud's: off, analyze_neighbourhood returns the search's pair as it was.
+  const synthetic::Patch patch = synthetic::make_patch(
+      synthetic::sample_params(synthetic::Shape::Sphere, synthetic::Pattern::EvenRandom, 1.0, 0.0, 0.6, 24, 11));
+  AnalysisParams off;
+  off.k = off.shape_k = 24;
+  off.noise_refit = false;
+  AnalysisParams on = off;
+  on.noise_refit = true;
+  on.noise_point_gate_threshold = 1e9;  // the gate never opens
+  const PointResult a = analyze_neighbourhood(patch.d, patch.neighbours, off, 3);
+  const PointResult b = analyze_neighbourhood(patch.d, patch.neighbours, on, 3);
+  EXPECT_EQ(a.normal, b.normal);
+  EXPECT_EQ(a.ring, b.ring);
+  EXPECT_EQ(a.shape, b.shape);
+  on.noise_point_gate_threshold = 0;  // ... and with it always open, the normal moves
+  EXPECT_NE(analyze_neighbourhood(patch.d, patch.neighbours, on, 3).normal, a.normal);
+}
+
 }  // namespace onering

@@ -355,7 +355,8 @@ TEST(ExhaustiveSearch, OptimumIsNeverAboveTheHeuristicsScore) {
 
 TEST(ExhaustiveSearch, HeuristicIsScoredWithItsOwnRingScore) {
   // score_pair recomputes e_p exactly as the search did (PointResult::ring_score), and min e_s at
-  // the unoriented normal is at most the search's own e_s.
+  // the unoriented normal is at most the search's own e_s. The search's own pair: without the jet
+  // that replaces a noisy neighbourhood's normal (run_gap_comparison turns it off too).
   for (const Shape s : {Shape::Flat, Shape::Cylinder, Shape::Sphere, Shape::Saddle})
     for (const Pattern pat : synthetic::kPatterns) {
       synthetic::PatchParams pp;
@@ -365,7 +366,8 @@ TEST(ExhaustiveSearch, HeuristicIsScoredWithItsOwnRingScore) {
       pp.tangential_noise = pp.normal_noise = 0.3;
       pp.seed = 5;
       const synthetic::Patch patch = synthetic::make_patch(pp);
-      const AnalysisParams params = small_k(12);
+      AnalysisParams params = small_k(12);
+      params.noise_refit = false;
       const PointResult h = analyze_neighbourhood(patch.d, patch.neighbours, params, 5);
       ASSERT_EQ(h.status, PointStatus::Ok);
       const RingMembers ring(h.ring.begin(), h.ring.end());

@@ -179,6 +179,9 @@ GapResult run_gap_comparison(const GapParams& params, const RunControl& control)
   for (const double l : params.levels) check(std::isfinite(l) && l >= 0, "gap comparison: levels must be >= 0");
   AnalysisParams ap = params.analysis;
   ap.k = ap.shape_k = params.k;
+  // The heuristic is compared with the optimum of its own objective: its ring and normal as the
+  // search leaves them, before a noisy neighbourhood's jet replaces the normal.
+  ap.noise_refit = false;
   ap.validate();
   check(params.k <= params.search.max_k, "gap comparison: k = " + std::to_string(params.k) + " exceeds search.max_k");
 

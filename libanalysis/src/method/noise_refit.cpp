@@ -2,6 +2,7 @@
 
 #include "noise_refit.hpp"
 
+#include "onering/analysis/shape_models.hpp"
 #include "onering/core/parallel_for.hpp"
 
 #include <Eigen/Cholesky>
@@ -131,6 +132,36 @@ double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const Analysis
   if (!(h > 0)) return 0;
   const JetFit f = fit_jet(nearest.first(k + 1));
   return f.ok ? f.residual / h : 0.0;
+}
+
+void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> neighbours,
+                               const AnalysisParams& p, PointResult& r) {
+  const auto gate_k = static_cast<std::size_t>(p.noise_gate_k);
+  const std::size_t kq = std::min(neighbours.size(), static_cast<std::size_t>(std::max(p.k, p.shape_k)));
+  if (!p.noise_refit || kq < gate_k) return;
+  std::vector<Eigen::Vector3d> pts(1, d);
+  pts.insert(pts.end(), neighbours.begin(), neighbours.begin() + static_cast<std::ptrdiff_t>(kq));
+  if (!(noise_gate_value(std::span(pts).first(gate_k + 1), p) > p.noise_point_gate_threshold)) return;
+  const JetFit jet = fit_jet(pts, p.noise_fit_weighted);
+  if (!jet.ok) return;
+  if (r.shape == ShapeClass::Edge || r.shape == ShapeClass::Corner) {
+    // The bias test compares like with like: the feature's score is a residual over l_a, so the
+    // jet's is too (unweighted, as the feature fit is).
+    const JetFit box = fit_jet(pts, false);
+    double la = 0;
+    for (std::size_t j = 1; j < pts.size(); ++j) la += (pts[j] - d).norm();
+    la /= static_cast<double>(pts.size() - 1);
+    if (box.ok && la > 0 && r.noise_score < p.noise_point_feature_ratio * box.residual / la) return;
+  }
+  r.normal = jet.normal.dot(r.normal) < 0 ? Eigen::Vector3d(-jet.normal) : jet.normal;
+  // A feature or boundary label stays: the class is the analysis' decision, the normal the noise's.
+  if (static_cast<int>(r.shape) >= kSmoothModelCount) return;
+  Neighbourhood q;
+  q.assign(d, neighbours.first(std::min(neighbours.size(), static_cast<std::size_t>(p.shape_k))), p);
+  const ShapeFit fit = fit_shape_models(q, r.normal, p);
+  r.shape = static_cast<ShapeClass>(fit.best);
+  r.noise_score = fit.best_score();
+  r.feature_size = fit.feature_size();
 }
 
 std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<const float> gate_raw,

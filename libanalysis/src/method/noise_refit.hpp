@@ -6,6 +6,7 @@
 // the analysis' results are the same bytes as without this stage (docs/decisions.md, "Noise").
 
 #include "onering/analysis/params.hpp"
+#include "onering/analysis/analyze.hpp"
 #include "onering/core/knn_index.hpp"
 #include "onering/core/run_control.hpp"
 
@@ -35,6 +36,17 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false);
 /// clean samples of smooth or sharp surfaces, 0.2 and above once the noise is a fifth of the
 /// spacing. `nearest` holds the point and at least gate_k neighbours, nearest first.
 double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const AnalysisParams& p);
+
+/// The stage for a single neighbourhood (analyze_neighbourhood), which has no cloud to pool the
+/// gate over: when noise_gate_value of d and its nearest exceeds noise_point_gate_threshold, `r`
+/// takes the normal of a jet over d and Q (the first max(k, shape_k) neighbours), signed as
+/// before; a smooth class, its noise score and feature size are re-decided by the smooth models
+/// at that normal (an edge, corner or boundary keeps its label). An edge or corner whose score is
+/// under noise_point_feature_ratio x the jet's residual / l_a keeps its normal too (a crease, not
+/// noise).
+/// Nothing when params.noise_refit is false.
+void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> neighbours,
+                               const AnalysisParams& p, PointResult& r);
 
 /// What the stage did, for the report.
 struct NoiseRefitReport {

@@ -50,6 +50,9 @@ struct PointResult {
 /// retries may use up to params.k_max when there are that many. `point_seed` seeds the
 /// importance sampling. Allocates its own working memory: for many points use analyze().
 /// When `times` is not null, the time of each stage (table 2) is added to it.
+/// With params.noise_refit, a neighbourhood whose own noise gate opens (noise_point_*) takes a
+/// jet normal over Q, as analyze() refits its noisy points (docs/decisions.md, "Noise at a single
+/// neighbourhood"); the ring is the search's.
 PointResult analyze_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> neighbours,
                                   const AnalysisParams& params = {}, std::uint64_t point_seed = 0,
                                   StageTimes* times = nullptr);

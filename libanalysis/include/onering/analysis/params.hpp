@@ -202,6 +202,16 @@ struct AnalysisParams {
   int noise_up_steps = 4;
   double noise_up_bias = 1.5;
   int noise_up_region = 100;
+  /// analyze_neighbourhood has no cloud to pool the gate over or to choose a jet size from, so it
+  /// gates the point alone: when its gate value (noise_gate_k nearest) exceeds this, the normal is
+  /// a jet over Q (the first max(k, shape_k) neighbours) and the smooth shape is re-decided at it.
+  /// Measured on the synthetic sweep (docs/decisions.md, "Noise at a single neighbourhood"):
+  /// noise-free smooth patches gate about 0.01. analyze() does not use this.
+  double noise_point_gate_threshold = 0.04;
+  /// ... but a sharp edge or corner whose model score is below this times the jet's residual
+  /// (relative to the mean neighbour distance) keeps its own normal: a crease that its planes fit
+  /// far better than a quadric does is bias, not noise.
+  double noise_point_feature_ratio = 0.3;
 
   // --- Randomness (section 4.2 importance sampling) ----------------------------------------------
   /// The generator of point i is seeded from (seed, i): results do not depend on thread count.

@@ -82,7 +82,8 @@ ExhaustiveResult exhaustive_ring_search(const Eigen::Vector3d& d, std::span<cons
 /// The comparison of section 7.3 on the synthetic cases: interior samples of every shape and
 /// pattern at a few noise levels (tangential = normal = each level), each with the exhaustive
 /// optimum and the heuristic's score for the same neighbourhood (analyze_neighbourhood with the
-/// same params, its ring and normal re-scored with score_pair, so both are scored identically).
+/// same params but noise_refit off, its ring and normal re-scored with score_pair, so both are
+/// scored identically).
 struct GapParams {
   std::vector<synthetic::Shape> shapes{std::begin(synthetic::kShapes), std::end(synthetic::kShapes)};
   std::vector<synthetic::Pattern> patterns{std::begin(synthetic::kPatterns), std::end(synthetic::kPatterns)};
