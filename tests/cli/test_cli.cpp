@@ -139,5 +139,16 @@ TEST(Cli, ParamsListsThePapersDefaults) {
   EXPECT_NE(r.out.find("0.95 "), std::string::npos);  // the validation dot of section 4
 }
 
+TEST(Cli, TheParametersPageIsTheCommandsTable) {
+  // docs/parameters.md says its table is `onering params --markdown`; a field added without
+  // regenerating it (as noise_up_* once were) fails here.
+  const CliRun r = run("params --markdown");
+  ASSERT_EQ(r.code, 0);
+  const std::string page = test::read_file(std::filesystem::path(ONERING_DATA_DIR) / ".." / "docs" / "parameters.md");
+  const std::size_t table = page.find("| name | default |");
+  ASSERT_NE(table, std::string::npos);
+  EXPECT_EQ(page.substr(table), r.out) << "regenerate the table with: onering params --markdown";
+}
+
 }  // namespace
 }  // namespace onering
