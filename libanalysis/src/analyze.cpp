@@ -1,5 +1,6 @@
 #include "onering/analysis/analyze.hpp"
 
+#include "onering/analysis/shape_models.hpp"
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
 
@@ -43,6 +44,7 @@ struct ThreadState {
   std::vector<Eigen::Vector3d> positions;
   PointResult result;
   std::vector<Eigen::Vector3d> nearest;  // the point and its nearest neighbours, for the noise gate
+  Neighbourhood shape_nb;                 // a refitted point's shape_k nearest, for its shape
   StageTimes times;
 };
 }  // namespace
@@ -171,8 +173,24 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (params.noise_refit) {
     const double refit_start = gate_first ? analysis_end : analysis_end + 0.02;
     if (!gate_first) gated = method::gate_noisy_points(index, gate_raw, params, part_of(control, analysis_end, refit_start));
+    std::vector<Eigen::Vector3d> before;
+    if (!gated.empty()) before = u.normals;
     noise = method::refit_noisy_normals(index, merge.unique, gate_raw, gated, u.normals, params,
-                                        part_of(control, refit_start, 1));
+                                        part_of(control, refit_start, 0.97));
+    // The smooth shapes of the refitted points, at their new normals.
+    if (noise.refitted > 0) {
+      const auto ks = std::min(static_cast<std::size_t>(params.shape_k), kn);
+      parallel_for(m, part_of(control, 0.97, 1), [&](std::size_t i, int thread) {
+        if (u.normals[i] == before[i] || static_cast<int>(u.shape[i]) >= kSmoothModelCount) return;
+        ThreadState& ts = *state[static_cast<std::size_t>(thread)];
+        const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), ks, ts.idx.data(), ts.d2.data());
+        ts.positions.resize(found);
+        for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
+        ts.shape_nb.assign(merge.unique[i], ts.positions, params);
+        method::redecide_smooth_shape(ts.shape_nb, u.normals[i], params, u.shape[i], u.noise_score[i],
+                                      u.feature_size[i]);
+      });
+    }
   }
 
   // Scatter to input order; duplicates share their representative's result.

@@ -267,7 +267,9 @@ const std::vector<Field>& fields() {
       int_field("max_retries", "6.1", "at most this many retry sizes per point", &AnalysisParams::max_retries),
       real_field("retry_min_spread", "6.1", "a retry's neighbourhood must have variance ratio >= this (not thin)",
                  &AnalysisParams::retry_min_spread),
-      bool_field("noise_refit", "-", "refit the normals of noisy points by a jet over a larger neighbourhood (true/false)",
+      bool_field("noise_refit", "-",
+                 "refit noisy points' normals by a jet over a larger neighbourhood, then their smooth shapes "
+                 "(true/false)",
                  &AnalysisParams::noise_refit),
       int_field("noise_gate_k", "-", "neighbours of the noise gate's jet fit (residual / spacing)",
                 &AnalysisParams::noise_gate_k),

@@ -274,6 +274,20 @@ TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
 }
 
 }  // namespace
+TEST(NoiseRefit, RefittedPointsTakeTheShapeOfTheirNewNormal) {
+  // The same 8000 points, clean and noisy: the refitted points' smooth classes, re-decided at the
+  // jet normals, agree with the clean cloud's classes more often than the one-ring search's do.
+  const PointSet clean = noisy_sphere(8000, 0.0, 13), noisy = noisy_sphere(8000, 0.013, 13);
+  const PointAnalysis c = analyze(clean);
+  AnalysisReport report;
+  const PointAnalysis a = analyze(noisy, AnalysisParams{}, {}, &report);
+  ASSERT_GT(report.noise_refitted, 7000u);
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < c.shape.size(); ++i) agree += a.shape[i] == c.shape[i];
+  // Measured: 7942 of 8000 (99.3%); with the search's classes kept, 7419 (92.7%).
+  EXPECT_GT(agree, 7700u);
+}
+
 // A single neighbourhood (analyze_neighbourhood): the gate looks at the point alone and the jet
 // is over Q. The sweep's setting: k = shape_k = 24, every feature model, curvature 1.
 struct SingleNeighbourhood {

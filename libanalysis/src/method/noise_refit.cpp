@@ -154,14 +154,19 @@ void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::
     if (box.ok && la > 0 && r.noise_score < p.noise_point_feature_ratio * box.residual / la) return;
   }
   r.normal = jet.normal.dot(r.normal) < 0 ? Eigen::Vector3d(-jet.normal) : jet.normal;
-  // A feature or boundary label stays: the class is the analysis' decision, the normal the noise's.
   if (static_cast<int>(r.shape) >= kSmoothModelCount) return;
   Neighbourhood q;
   q.assign(d, neighbours.first(std::min(neighbours.size(), static_cast<std::size_t>(p.shape_k))), p);
-  const ShapeFit fit = fit_shape_models(q, r.normal, p);
-  r.shape = static_cast<ShapeClass>(fit.best);
-  r.noise_score = fit.best_score();
-  r.feature_size = fit.feature_size();
+  redecide_smooth_shape(q, r.normal, p, r.shape, r.noise_score, r.feature_size);
+}
+
+void redecide_smooth_shape(const Neighbourhood& q, const Eigen::Vector3d& n, const AnalysisParams& p,
+                           ShapeClass& shape, double& noise_score, double& feature_size) {
+  if (static_cast<int>(shape) >= kSmoothModelCount) return;
+  const ShapeFit fit = fit_shape_models(q, n, p);
+  shape = static_cast<ShapeClass>(fit.best);
+  noise_score = fit.best_score();
+  feature_size = fit.feature_size();
 }
 
 std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<const float> gate_raw,

@@ -2,11 +2,13 @@
 // Normals under noise (issue 12): where the points are noisy, a one-ring of 5-7 points cannot
 // average the noise that a fit over tens or hundreds of points averages. This stage finds the
 // noisy points and refits their normals with a jet (a quadric height field in the PCA frame)
-// over a neighbourhood size chosen from the data. Clean points are not touched: on clean data
+// over a neighbourhood size chosen from the data (analyze() then re-decides their smooth
+// shapes, redecide_smooth_shape). Clean points are not touched: on clean data
 // the analysis' results are the same bytes as without this stage (docs/decisions.md, "Noise").
 
 #include "onering/analysis/params.hpp"
 #include "onering/analysis/analyze.hpp"
+#include "onering/analysis/neighbourhood.hpp"
 #include "onering/core/knn_index.hpp"
 #include "onering/core/run_control.hpp"
 
@@ -37,13 +39,18 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false);
 /// spacing. `nearest` holds the point and at least gate_k neighbours, nearest first.
 double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const AnalysisParams& p);
 
+/// After a refit: a smooth class (flat, ridge, bowl, saddle) re-decided by the smooth models of
+/// `q` (d and its shape_k nearest) at the new normal `n`, with its noise score and feature size;
+/// the shape models score the shape better at a better normal. An edge, corner or boundary keeps
+/// its label: the class is the search's decision there, the normal the noise stage's.
+void redecide_smooth_shape(const Neighbourhood& q, const Eigen::Vector3d& n, const AnalysisParams& p,
+                           ShapeClass& shape, double& noise_score, double& feature_size);
+
 /// The stage for a single neighbourhood (analyze_neighbourhood), which has no cloud to pool the
 /// gate over: when noise_gate_value of d and its nearest exceeds noise_point_gate_threshold, `r`
 /// takes the normal of a jet over d and Q (the first max(k, shape_k) neighbours), signed as
-/// before; a smooth class, its noise score and feature size are re-decided by the smooth models
-/// at that normal (an edge, corner or boundary keeps its label). An edge or corner whose score is
-/// under noise_point_feature_ratio x the jet's residual / l_a keeps its normal too (a crease, not
-/// noise).
+/// before, and redecide_smooth_shape at it. An edge or corner whose score is under
+/// noise_point_feature_ratio x the jet's residual / l_a keeps its normal (a crease, not noise).
 /// Nothing when params.noise_refit is false.
 void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> neighbours,
                                const AnalysisParams& p, PointResult& r);

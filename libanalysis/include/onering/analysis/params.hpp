@@ -157,8 +157,9 @@ struct AnalysisParams {
   double confidence_ring_scale = 1.0;
 
   // --- Noise (issue 12; not in the paper: docs/decisions.md, "Noise") -----------------------------
-  /// Refit the normals of noisy points with a jet over a larger neighbourhood. A one-ring of 5-7
-  /// points cannot average noise that a fit over tens or hundreds of points averages.
+  /// Refit the normals of noisy points with a jet over a larger neighbourhood, and re-decide
+  /// their smooth shapes at the new normals. A one-ring of 5-7 points cannot average noise that
+  /// a fit over tens or hundreds of points averages.
   bool noise_refit = true;
   int noise_gate_k = 12;  ///< neighbours of the gate's jet fit (residual / spacing)
   /// The gate pools the values of the point and this many neighbours, so that one point's
