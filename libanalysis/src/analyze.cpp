@@ -1,6 +1,5 @@
 #include "onering/analysis/analyze.hpp"
 
-#include "onering/analysis/shape_models.hpp"
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
 
@@ -181,7 +180,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     if (noise.refitted > 0) {
       const auto ks = std::min(static_cast<std::size_t>(params.shape_k), kn);
       parallel_for(m, part_of(control, 0.97, 1), [&](std::size_t i, int thread) {
-        if (u.normals[i] == before[i] || static_cast<int>(u.shape[i]) >= kSmoothModelCount) return;
+        if (u.normals[i] == before[i] || !is_smooth(u.shape[i])) return;
         ThreadState& ts = *state[static_cast<std::size_t>(thread)];
         const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), ks, ts.idx.data(), ts.d2.data());
         ts.positions.resize(found);

@@ -25,8 +25,6 @@ void validate(const FilterParams& p) {
     throw ParameterError("filter shrink_compensation must be in [0, 1]");
 }
 
-bool is_feature(ShapeClass s) { return s == ShapeClass::Boundary || s == ShapeClass::Edge || s == ShapeClass::Corner; }
-
 // The mean of the positions at `members`, or the zero vector for none.
 Eigen::Vector3d mean_of(std::span<const std::uint32_t> members, const std::vector<Eigen::Vector3d>& x) {
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
@@ -49,7 +47,7 @@ PointSet filter_points(const PointSet& points, PointAnalysis& analysis, const An
   auto mark_fixed = [&] {
     r.fixed_points = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      fixed[i] = p.keep_features && is_feature(analysis.shape[i]);
+      fixed[i] = p.keep_features && !is_smooth(analysis.shape[i]);
       r.fixed_points += fixed[i];
     }
   };

@@ -45,6 +45,11 @@ std::size_t gather(const KnnIndex& index, std::span<const Eigen::Vector3d> point
   return found;
 }
 
+// A fitted normal on the side of the analysis normal `ref`.
+Eigen::Vector3d on_side_of(const Eigen::Vector3d& x, const Eigen::Vector3d& ref) {
+  return x.dot(ref) < 0 ? Eigen::Vector3d(-x) : x;
+}
+
 }  // namespace
 
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted) {
@@ -153,8 +158,8 @@ void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::
     la /= static_cast<double>(pts.size() - 1);
     if (box.ok && la > 0 && r.noise_score < p.noise_point_feature_ratio * box.residual / la) return;
   }
-  r.normal = jet.normal.dot(r.normal) < 0 ? Eigen::Vector3d(-jet.normal) : jet.normal;
-  if (static_cast<int>(r.shape) >= kSmoothModelCount) return;
+  r.normal = on_side_of(jet.normal, r.normal);
+  if (!is_smooth(r.shape)) return;
   Neighbourhood q;
   q.assign(d, neighbours.first(std::min(neighbours.size(), static_cast<std::size_t>(p.shape_k))), p);
   redecide_smooth_shape(q, r.normal, p, r.shape, r.noise_score, r.feature_size);
@@ -162,7 +167,7 @@ void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::
 
 void redecide_smooth_shape(const Neighbourhood& q, const Eigen::Vector3d& n, const AnalysisParams& p,
                            ShapeClass& shape, double& noise_score, double& feature_size) {
-  if (static_cast<int>(shape) >= kSmoothModelCount) return;
+  if (!is_smooth(shape)) return;
   const ShapeFit fit = fit_shape_models(q, n, p);
   shape = static_cast<ShapeClass>(fit.best);
   noise_score = fit.best_score();
@@ -337,10 +342,6 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   std::vector<std::uint8_t> refitted(members.size(), 0);
   std::vector<float> rho(try_up ? members.size() : 0, std::numeric_limits<float>::infinity());
   std::vector<Eigen::Vector3d> up_normal(try_up ? members.size() : 0);
-  // A fitted normal on the side of the analysis normal `ref`.
-  auto on_side_of = [](const Eigen::Vector3d& x, const Eigen::Vector3d& ref) {
-    return x.dot(ref) < 0 ? Eigen::Vector3d(-x) : x;
-  };
   parallel_for(members.size(), part_of(control, 0.4, 1.0), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s];

@@ -19,6 +19,10 @@ namespace onering {
 enum class ShapeClass : std::uint8_t { Flat = 0, Ridge = 1, Bowl = 2, Saddle = 3, Edge = 4, Corner = 5, Boundary = 6 };
 inline constexpr int kShapeClassCount = 7;
 
+/// True for the smooth shapes of section 5 (flat, ridge, bowl, saddle); false for the sharp
+/// features and the boundary of section 6.
+constexpr bool is_smooth(ShapeClass s) { return s <= ShapeClass::Saddle; }
+
 /// "flat", "ridge", "bowl", "saddle", "edge", "corner", "boundary".
 std::string_view shape_name(ShapeClass s);
 /// The fixed display colour of each class (README lists them), sRGB 0-255.
