@@ -172,17 +172,16 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (params.noise_refit) {
     const double refit_start = gate_first ? analysis_end : analysis_end + 0.02;
     if (!gate_first) gated = method::gate_noisy_points(index, gate_raw, params, part_of(control, analysis_end, refit_start));
-    std::vector<Eigen::Vector3d> before;
-    if (!gated.empty()) before = u.normals;
     noise = method::refit_noisy_normals(index, merge.unique, gate_raw, gated, u.normals, params,
                                         part_of(control, refit_start, 0.97));
     // The smooth shapes of the refitted points, at their new normals.
-    if (noise.refitted > 0) {
+    if (!noise.refitted.empty()) {
       const auto ks = std::min(static_cast<std::size_t>(params.shape_k), kn);
-      parallel_for(m, part_of(control, 0.97, 1), [&](std::size_t i, int thread) {
-        if (u.normals[i] == before[i] || !is_smooth(u.shape[i])) return;
+      parallel_for(noise.refitted.size(), part_of(control, 0.97, 1), [&](std::size_t s, int thread) {
+        const std::uint32_t i = noise.refitted[s];
+        if (!is_smooth(u.shape[i])) return;
         ThreadState& ts = *state[static_cast<std::size_t>(thread)];
-        const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), ks, ts.idx.data(), ts.d2.data());
+        const std::size_t found = index.neighbours_of(i, ks, ts.idx.data(), ts.d2.data());
         ts.positions.resize(found);
         for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
         ts.shape_nb.assign(merge.unique[i], ts.positions, params);
@@ -218,7 +217,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (report) {
     report->times = {};
     for (const auto& s : state) report->times += s->times;
-    report->noise_refitted = noise.refitted;
+    report->noise_refitted = noise.refitted.size();
     report->noise_scale_k = noise.scale_k;
     report->noise_gate_median = noise.gate_median;
     report->noise_went_up = noise.went_up;

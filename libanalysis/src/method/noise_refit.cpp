@@ -404,7 +404,8 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
       if (take[s]) normals[members[s]] = up_normal[s], ++rep.went_up;
     rep.up_k = ladder[up];
   }
-  for (const std::uint8_t x : refitted) rep.refitted += x;
+  for (std::size_t s = 0; s < members.size(); ++s)
+    if (refitted[s]) rep.refitted.push_back(members[s]);
   return rep;
 }
 
