@@ -79,15 +79,31 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   // Every plane needs points of its own (nearer to it than the eq. 8 distance and farther from
   // the others): a plane seeded by a wedge across the crease of an edge collects only shared
   // points, and three planes would then explain two faces.
-  std::array<int, 3> own{};
-  for (const Eigen::Vector3d& v : q.offset) {
-    std::size_t best = 0, close = 0;
-    std::array<double, 3> dist{};
+  // "Farther" is also farther than the plane's own scatter: under noise a row of samples lying
+  // across both faces of an edge (a scan line, a contour, the last row of a grid) fits a third
+  // plane exactly while sitting within the noise of the two faces, and would make the edge a corner.
+  auto nearest_plane = [&](const Eigen::Vector3d& v, std::array<double, 3>& dist) {
+    std::size_t best = 0;
     for (std::size_t p = 0; p < planes; ++p) {
       dist[p] = std::abs(n[p].dot(v) - off[p]);
       if (dist[p] < dist[best]) best = p;
-      close += dist[p] < near;
     }
+    return best;
+  };
+  std::array<double, 3> spread{}, scatter{}, scatter_w{}, dist{};
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    const std::size_t best = nearest_plane(q.offset[j], dist);
+    scatter[best] += q.weight[j] * dist[best] * dist[best];
+    scatter_w[best] += q.weight[j];
+  }
+  for (std::size_t p = 0; p < planes; ++p)
+    spread[p] = std::max(
+        near, scatter_w[p] > 0 ? params.feature_own_spread * std::sqrt(scatter[p] / scatter_w[p]) : 0.0);
+  std::array<int, 3> own{};
+  for (const Eigen::Vector3d& v : q.offset) {
+    const std::size_t best = nearest_plane(v, dist);
+    int close = 0;
+    for (std::size_t p = 0; p < planes; ++p) close += dist[p] < (p == best ? near : spread[p]);
     if (close <= 1 && dist[best] < near) ++own[best];
   }
   for (std::size_t p = 0; p < planes; ++p)

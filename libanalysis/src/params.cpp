@@ -30,6 +30,7 @@ void AnalysisParams::validate() const {
   require(prune_margin >= 0, "prune_margin", ">= 0");
   require(weight_top >= 1, "weight_top", ">= 1");
   require(near_plane_fraction > 0, "near_plane_fraction", "> 0");
+  require(feature_own_spread >= 0, "feature_own_spread", ">= 0");
   require(bowl_flat_angle >= 0 && bowl_flat_angle < bowl_curved_angle && bowl_curved_angle < pi / 2,
           "bowl_flat_angle/bowl_curved_angle", "0 <= flat < curved < pi/2");
   require(bowl_penalty >= 0, "bowl_penalty", ">= 0");
@@ -256,6 +257,9 @@ const std::vector<Field>& fields() {
                  &AnalysisParams::feature_plane_angle),
       real_field("feature_on_fraction", "6", "d lies on the planes within this * l_a of its nearest plane",
                  &AnalysisParams::feature_on_fraction),
+      real_field("feature_own_spread", "6",
+                 "a plane's own points are farther than this * RMS scatter from every other plane",
+                 &AnalysisParams::feature_own_spread),
       enum_field("adaptive_k", "6.1", "retries with other k: auto (gaps; full with features), gaps, full or off",
                  &AnalysisParams::adaptive_k, kAdaptive),
       int_field("sphere_directions", "6.1", "extra starting normals when every smooth model is a boundary",

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <span>
 
 namespace onering {
 namespace {
@@ -378,6 +379,32 @@ TEST(FeatureModels, FitTwoPlanesOfAnEdgeAndScoreItByEquations9To11) {
   const std::array<Eigen::Vector3d, 3> three{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
                                              Eigen::Vector3d(1, 0, 1).normalized()};
   EXPECT_FALSE(fit_feature(nb, three, p).fitted());
+}
+
+TEST(FeatureModels, ARowLyingAcrossBothFacesIsNotAThirdPlane) {
+  // d at the end of a noisy 90-degree edge, as on the last row of a grid at the patch boundary:
+  // faces z = 0 (x <= 0) and x = 0 (z <= 0), rows y = 0 .. 0.4, each sample moved along its
+  // face's normal. The row y = 0 through d stays exactly in the plane y = 0 but within the noise
+  // of both faces: it must not become the third plane of a corner.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> noise(-0.03, 0.03);
+  std::vector<Eigen::Vector3d> q;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = 0; j <= 4; ++j) {
+      if (i == 0 && j == 0) continue;
+      const double e = j == 0 ? (i % 2 ? 0.04 : -0.04) : noise(rng);  // the row: clear of both faces
+      q.push_back(i <= 0 ? Eigen::Vector3d(0.1 * i, 0.1 * j, e) : Eigen::Vector3d(e, 0.1 * j, -0.1 * i));
+    }
+  Neighbourhood nb;
+  AnalysisParams p;
+  nb.assign(Eigen::Vector3d::Zero(), q, p);
+  const std::array<Eigen::Vector3d, 3> seeds{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                             -Eigen::Vector3d::UnitY()};
+  EXPECT_TRUE(fit_feature(nb, std::span(seeds).first(2), p).fitted());  // the edge
+  EXPECT_FALSE(fit_feature(nb, seeds, p).fitted());
+  // The same row is a plane of its own under the eq. 8 distance alone: the test can fail.
+  p.feature_own_spread = 0;
+  EXPECT_TRUE(fit_feature(nb, seeds, p).fitted());
 }
 
 }  // namespace

@@ -136,6 +136,9 @@ struct AnalysisParams {
   /// d lies on every fitted plane within this fraction of l_a of the plane nearest to it: the
   /// reported normal of a point near (not on) an edge is its face's (docs/decisions.md).
   double feature_on_fraction = 0.03;
+  /// A point is a feature plane's own only if every other plane is farther than this many times
+  /// that plane's RMS scatter (and the eq. 8 distance). Not in the paper (docs/decisions.md).
+  double feature_own_spread = 3.0;
 
   // --- Modified search (section 6.1) ------------------------------------------------------------
   AdaptiveK adaptive_k = AdaptiveK::Auto;  ///< docs/decisions.md, "Adaptive neighbourhoods"
