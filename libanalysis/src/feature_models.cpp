@@ -32,6 +32,15 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   std::array<Eigen::Vector3d, 3> n{};
   std::array<double, 3> off{};
   for (std::size_t p = 0; p < planes; ++p) n[p] = seeds[p];
+  // the plane nearest to v, and v's distance to every plane
+  auto nearest_plane = [&](const Eigen::Vector3d& v, std::array<double, 3>& dist) {
+    std::size_t best = 0;
+    for (std::size_t p = 0; p < planes; ++p) {
+      dist[p] = std::abs(n[p].dot(v) - off[p]);
+      if (dist[p] < dist[best]) best = p;
+    }
+    return best;
+  };
   std::array<int, 3> count{};
   for (int round = 0; round < kAssignRounds; ++round) {
     // weighted scatter of each plane's points, d (the origin, weight 1) included in every plane
@@ -47,11 +56,7 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
     for (std::size_t j = 0; j < q.size(); ++j) {
       const Eigen::Vector3d& v = q.offset[j];
       std::array<double, 3> dist{};
-      std::size_t best = 0;
-      for (std::size_t p = 0; p < planes; ++p) {
-        dist[p] = std::abs(n[p].dot(v) - off[p]);
-        if (dist[p] < dist[best]) best = p;
-      }
+      const std::size_t best = nearest_plane(v, dist);
       // Both planes when within the eq. 8 distance (section 6). Such shared points sit up to that
       // distance off the plane they do not lie on and tilt its fit, so once the first round has
       // brought the planes close, the shared band narrows to a quarter (docs/decisions.md).
@@ -82,14 +87,6 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   // "Farther" is also farther than the plane's own scatter: under noise a row of samples lying
   // across both faces of an edge (a scan line, a contour, the last row of a grid) fits a third
   // plane exactly while sitting within the noise of the two faces, and would make the edge a corner.
-  auto nearest_plane = [&](const Eigen::Vector3d& v, std::array<double, 3>& dist) {
-    std::size_t best = 0;
-    for (std::size_t p = 0; p < planes; ++p) {
-      dist[p] = std::abs(n[p].dot(v) - off[p]);
-      if (dist[p] < dist[best]) best = p;
-    }
-    return best;
-  };
   std::array<double, 3> spread{}, scatter{}, scatter_w{}, dist{};
   for (std::size_t j = 0; j < q.size(); ++j) {
     const std::size_t best = nearest_plane(q.offset[j], dist);

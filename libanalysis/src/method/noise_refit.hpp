@@ -58,10 +58,10 @@ void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::
 /// What the stage did, for the report.
 struct NoiseRefitReport {
   std::vector<std::uint32_t> refitted;  ///< the points whose normal was replaced, ascending
-  int scale_k = 0;         ///< neighbours of their jet fits (0 when none was gated)
-  double gate_median = 0;  ///< median gate value over the gated points
-  std::size_t went_up = 0; ///< refitted points whose region took the larger size up_k
-  int up_k = 0;            ///< that size (0 when none was tried)
+  int scale_k = 0;          ///< neighbours of their jet fits (0 when none was gated)
+  double gate_median = 0;   ///< median gate value over the gated points
+  std::size_t went_up = 0;  ///< refitted points whose region took the larger size up_k
+  int up_k = 0;             ///< that size (0 when none was tried)
 };
 
 /// The noise gate over the whole cloud (see params noise_gate_*): per point, 1 when the
