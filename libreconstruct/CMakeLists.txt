@@ -14,6 +14,7 @@ onering_add_library(onering_reconstruct reconstruct
   src/sphere_placement.cpp
   src/mesh_assembly.cpp
   src/edge_swaps.cpp
+  src/fold_repair.cpp
   src/spherical_embedding.cpp
 )
 target_link_libraries(onering_reconstruct PUBLIC onering::analysis)

@@ -61,6 +61,7 @@ add_executable(onering_reconstruct_tests
   reconstruct/test_sphere_placement.cpp
   reconstruct/test_convex_hull.cpp
   reconstruct/test_edge_swaps.cpp
+  reconstruct/test_fold_repair.cpp
   reconstruct/test_spherical_embedding.cpp
 )
 target_link_libraries(onering_reconstruct_tests PRIVATE onering_test_support onering::reconstruct onering::evaluation GTest::gtest_main

@@ -31,11 +31,13 @@ void print_embedding_report(const EmbeddingReport& r) {
   std::printf(
       "steps: disks %zu + %zu points, band %zu (Isomap: %zu landmarks, lambda2/lambda1 %.3f, largest gap %.3f rad); "
       "sphere: %d sweeps%s, fold-overs %zu -> %zu of %zu fan triangles%s, closest neighbours %.2g x mean spacing; "
-      "hull: %zu faces, %zu points inserted after it%s, %zu stray points; swaps: %zu ring, %zu Delaunay, %zu untangling%s\n",
+      "hull: %zu faces, %zu points inserted after it%s, %zu stray points; swaps: %zu ring, %zu Delaunay, %zu untangling%s; "
+      "fold repair: %zu vertices moved, faces against the analysis normals %zu -> %zu\n",
       r.north, r.south, r.band, r.landmarks, r.equator_eigen_ratio, r.equator_largest_gap, s.sweeps,
       s.converged ? " (converged)" : "", s.foldovers_before, s.foldovers, s.fan_triangles, s.mirrored ? ", mirrored" : "",
       s.min_spacing, r.hull_faces, r.hull_missing, r.hull_joggled ? " (joggled)" : "", r.stray_points, r.swaps.ring,
-      r.swaps.delaunay, r.swaps.untangling, r.swaps.budget_spent ? " (budget spent)" : "");
+      r.swaps.delaunay, r.swaps.untangling, r.swaps.budget_spent ? " (budget spent)" : "", r.folds.moved,
+      r.folds.against_before, r.folds.against_after);
   const EmbeddingTimes& t = r.seconds;
   std::printf(
       "time: graph %.2f s, check %.2f s, disks %.2f s, Isomap %.2f s, sphere %.2f s, hull %.2f s, insertion %.2f s, "
@@ -80,6 +82,8 @@ std::string embedding_json(const EmbeddingReport& r, const std::string& extra) {
           r.hull_joggled ? "true" : "false"));
   add(fmt("\"swaps\": {\"ring\": %zu, \"delaunay\": %zu, \"untangling\": %zu, \"refused\": %zu, \"budget_spent\": %s}",
           r.swaps.ring, r.swaps.delaunay, r.swaps.untangling, r.swaps.refused, r.swaps.budget_spent ? "true" : "false"));
+  add(fmt("\"fold_repair\": {\"moved\": %zu, \"rounds\": %d, \"against_before\": %zu, \"against_after\": %zu}",
+          r.folds.moved, r.folds.rounds, r.folds.against_before, r.folds.against_after));
   if (!extra.empty()) add(extra);
   j += fmt("  \"seconds\": {\"graph\": %.4f, \"check\": %.4f, \"disks\": %.4f, \"isomap\": %.4f, \"sphere\": %.4f, "
            "\"hull\": %.4f, \"insertion\": %.4f, \"swaps\": %.4f, \"finish\": %.4f, \"total\": %.4f}\n}\n",

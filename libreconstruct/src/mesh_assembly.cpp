@@ -20,6 +20,8 @@ Eigen::Vector3d point(const Mesh& m, OpenMesh::VertexHandle v) {
   return {p[0], p[1], p[2]};
 }
 
+}  // namespace
+
 // Squared distance from p to triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
 double distance2_to_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                              const Eigen::Vector3d& c) {
@@ -43,8 +45,6 @@ double distance2_to_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   if (!(sum > 0)) return std::min({ap.squaredNorm(), bp.squaredNorm(), cp.squaredNorm()});
   return (p - (a + ab * (vb / sum) + ac * (vc / sum))).squaredNorm();
 }
-
-}  // namespace
 
 Mesh mesh_from_closed_faces(std::span<const Eigen::Vector3d> positions,
                             std::span<const std::array<std::uint32_t, 3>> faces) {

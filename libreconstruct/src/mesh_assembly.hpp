@@ -28,6 +28,10 @@ Mesh mesh_from_closed_faces(std::span<const Eigen::Vector3d> positions,
 std::vector<std::array<std::uint32_t, 3>> insert_vertices(Mesh& mesh, std::span<const std::uint32_t> insert,
                                                           std::size_t candidates);
 
+/// Squared distance from p to the triangle (a, b, c).
+double distance2_to_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                             const Eigen::Vector3d& c);
+
 /// Signed volume of a closed mesh (positive when its faces wind counter-clockwise seen from outside).
 double signed_volume(const Mesh& mesh);
 

@@ -58,21 +58,6 @@ void set_vertex_normals(Mesh& m, std::span<const std::uint32_t> point_of, std::s
   }
 }
 
-// Faces whose normal points against the sum of their corners' normals.
-std::size_t faces_against(const Mesh& m, std::span<const std::uint32_t> point_of, std::span<const Eigen::Vector3d> normals) {
-  std::size_t count = 0;
-  for (const auto f : m.faces()) {
-    auto it = m.cfv_begin(f);
-    const auto a = *it, b = *++it, c = *++it;
-    const Eigen::Vector3d n = (point(m, b) - point(m, a)).cross(point(m, c) - point(m, a));
-    const Eigen::Vector3d corner = normals[point_of[static_cast<std::size_t>(a.idx())]] +
-                                   normals[point_of[static_cast<std::size_t>(b.idx())]] +
-                                   normals[point_of[static_cast<std::size_t>(c.idx())]];
-    count += n.dot(corner) < 0;
-  }
-  return count;
-}
-
 void describe_mesh(const Mesh& m, std::span<const std::uint32_t> point_of, const NeighbourhoodGraph& g,
                    std::span<const Eigen::Vector3d> pos, std::span<const Eigen::Vector3d> normals,
                    const SphericalEmbeddingParams& p, EmbeddingReport& r) {
@@ -85,7 +70,7 @@ void describe_mesh(const Mesh& m, std::span<const std::uint32_t> point_of, const
   r.non_manifold_edges = t.non_manifold_edges + t.inconsistent_edges;
   r.non_manifold_vertices = t.non_manifold_vertices;
   r.unreferenced_vertices = t.unreferenced_vertices;
-  r.faces_against_normals = faces_against(m, point_of, normals);
+  r.faces_against_normals = count_faces_against(m, point_of, normals);
   // Local spacing: the mean length of a point's graph edges (the global mean for stray points).
   double total = 0;
   std::size_t count = 0;
@@ -207,7 +192,7 @@ SphericalEmbedding spherical_embedding(const PointSet& points, const PointAnalys
   // The hull's winding is outward when the sphere placement kept the rings counter-clockwise;
   // should most faces still point against their corners' normals, turn them over before the
   // swaps, which judge faces by those normals.
-  const std::size_t against = faces_against(out.mesh, point_of, a.normals);
+  const std::size_t against = count_faces_against(out.mesh, point_of, a.normals);
   if (2 * against > out.mesh.n_faces()) {
     out.mesh = detail::reversed(out.mesh);
     r.reversed = true;
@@ -215,6 +200,24 @@ SphericalEmbedding spherical_embedding(const PointSet& points, const PointAnalys
 
   // 5. Edge swaps in 3-D.
   r.swaps = swap_edges(out.mesh, point_of, g, a.normals, p.swaps);
+  // Folded patches (thin parts embedded mirrored) are beyond swaps: their vertices are moved
+  // into sound faces, and the swaps run again over the faces the moves made; the moves see the
+  // swapped faces in turn, up to fold_cycles times.
+  r.folds.against_before = count_faces_against(out.mesh, point_of, a.normals);
+  r.folds.against_after = r.folds.against_before;
+  for (int cycle = 0; cycle < p.fold_cycles; ++cycle) {
+    const FoldRepairReport folds = repair_folds(out.mesh, point_of, a.normals, p.folds);
+    r.folds.moved += folds.moved;
+    r.folds.rounds += folds.rounds;
+    if (folds.moved == 0) break;
+    const EdgeSwapReport again = swap_edges(out.mesh, point_of, g, a.normals, p.swaps);
+    r.swaps.untangling += again.untangling;
+    r.swaps.ring += again.ring;
+    r.swaps.delaunay += again.delaunay;
+    r.swaps.refused += again.refused;
+    r.swaps.budget_spent = r.swaps.budget_spent || again.budget_spent;
+    r.folds.against_after = count_faces_against(out.mesh, point_of, a.normals);
+  }
   r.seconds.swaps = clock.lap();
   progress(0.9);
 

@@ -12,7 +12,8 @@
 /// 2. the band ordered around a circle by Isomap (isomap_equator.hpp);
 /// 3. the points on the unit sphere (sphere_placement.hpp);
 /// 4. their convex hull by Qhull, and the points the hull left out inserted (convex_hull.hpp);
-/// 5. the hull's triangles back on the 3-D points, improved by edge swaps (edge_swaps.hpp);
+/// 5. the hull's triangles back on the 3-D points, improved by edge swaps (edge_swaps.hpp), the
+///    vertices of folded patches moved into sound faces (fold_repair.hpp) and the swaps run again;
 /// 6. outward orientation (positive signed volume) and vertex normals.
 /// Mesh vertex v is the v-th distinct input point (PointAnalysis::first_of[i] == i) in input
 /// order; every one of them is a vertex, and the mesh has no other vertex.
@@ -23,6 +24,7 @@
 #include "onering/core/run_control.hpp"
 #include "onering/reconstruct/edge_swaps.hpp"
 #include "onering/reconstruct/embedding_input.hpp"
+#include "onering/reconstruct/fold_repair.hpp"
 #include "onering/reconstruct/isomap_equator.hpp"
 #include "onering/reconstruct/sphere_placement.hpp"
 
@@ -41,6 +43,8 @@ struct SphericalEmbeddingParams {
   IsomapParams isomap;               ///< step 2
   SpherePlacementParams placement;   ///< step 3
   EdgeSwapParams swaps;              ///< step 5
+  FoldRepairParams folds;            ///< step 5, after the swaps
+  int fold_cycles = 3;               ///< fold repair + swaps, until no vertex moves or this many times
   /// Step 4: a point the hull left out (or a stray point) goes into the nearest face around
   /// this many of its nearest vertices.
   std::size_t insertion_candidates = 16;
@@ -73,7 +77,8 @@ struct EmbeddingReport {
   std::size_t hull_missing = 0;  ///< points that were no hull vertex (near-duplicates on the sphere)
   bool hull_joggled = false;
   // swaps and the mesh
-  EdgeSwapReport swaps;
+  EdgeSwapReport swaps;          ///< both swap passes (before and after the fold repair)
+  FoldRepairReport folds;
   std::size_t vertices = 0, faces = 0, edges = 0;
   std::size_t boundary_edges = 0, non_manifold_edges = 0, non_manifold_vertices = 0, unreferenced_vertices = 0;
   long euler = 0;                       ///< V - E + F (2 for a closed genus-0 mesh)
