@@ -155,8 +155,17 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   dist_term /= static_cast<double>(planes);
   // d lies on the plane nearest to it and on every plane about as near (within feature_on_fraction
   // of l_a): on a face near the edge that is the face alone, on the edge itself both planes.
+  // Where the planes fit to within noise, d's distance to them is noise too, and "about as near"
+  // is within feature_on_spread times the plane's RMS residual: at a noisy corner d otherwise lies
+  // on one or two of the three faces, and the reported normal is 35-55 degrees off.
+  fit.noisy = fit.plane_residual > params.feature_noise_floor &&
+              residual_trend_ratio(q, fit) < params.feature_trend_ratio;
+  auto on_tolerance = [&](std::size_t p) {
+    const double tol = params.feature_on_fraction * la;
+    return fit.noisy ? std::max(tol, params.feature_on_spread * fit.planes[p].fit_score * la) : tol;
+  };
   for (std::size_t p = 0; p < planes; ++p)
-    if (std::abs(off[p]) <= nearest + params.feature_on_fraction * la) fit.planes_of_d |= 1u << p;
+    if (std::abs(off[p]) <= nearest + on_tolerance(p)) fit.planes_of_d |= 1u << p;
   // eq. 9: points above the tangent plane; an edge seen from its concave side is the same edge
   // seen from the other side, so both orientations are tried and the normal points to the convex one.
   double above = 0, below = 0;
@@ -175,6 +184,61 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   const double h = std::min(above, below);
   fit.score = params.edge_fit_weight * fit.plane_residual + params.edge_shape_weight * (angle_term + dist_term + h);
   return fit;
+}
+
+double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit) {
+  constexpr int kMinPoints = 7;      // 6 coefficients and a degree of freedom left
+  constexpr int kOwnTestPoints = 9;  // enough for a test of each plane on its own
+  constexpr double kTrend = std::numeric_limits<double>::infinity();
+  const auto planes = static_cast<std::size_t>(fit.plane_count);
+  if (planes == 0) return kTrend;
+  const double la = q.mean_distance;
+  double least_rms = kTrend, most_rms = 0, trend = 0, rest = 0, worst = 0;
+  int dof = 0, fewest = std::numeric_limits<int>::max();
+  for (std::size_t p = 0; p < planes; ++p) {
+    const Eigen::Vector3d& n = fit.planes[p].normal;
+    const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    double rr = 0, sw = 0;
+    int m = 0;
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      const Eigen::Vector3d& v = q.offset[j];
+      const double e = n.dot(v) - fit.planes[p].offset;
+      bool nearest = true;
+      for (std::size_t o = 0; o < planes && nearest; ++o)
+        nearest = o == p || std::abs(fit.planes[o].normal.dot(v) - fit.planes[o].offset) >= std::abs(e);
+      if (!nearest) continue;
+      const double u = t1.dot(v), w = t2.dot(v), wt = q.weight[j];
+      const Eigen::Matrix<double, 6, 1> x(1, u, w, u * u, u * w, w * w);
+      a.noalias() += wt * x * x.transpose();
+      b += wt * e * x;
+      rr += wt * e * e;
+      sw += wt;
+      ++m;
+    }
+    if (m < kMinPoints) return kTrend;
+    // Residual sums of squares of the nested least-squares fits: rr - b' a^-1 b.
+    const Eigen::Matrix3d a3 = a.topLeftCorner<3, 3>();
+    const Eigen::Vector3d b3 = b.head<3>();
+    const double linear = std::max(0.0, rr - b3.dot(a3.ldlt().solve(b3)));
+    const double quadratic = std::clamp(rr - b.dot(a.ldlt().solve(b)), 0.0, linear);
+    if (!(linear > 1e-24 * la * la) || !(quadratic > 0)) return kTrend;
+    trend += linear - quadratic;
+    rest += quadratic;
+    dof += m - 6;
+    fewest = std::min(fewest, m);
+    if (m >= kOwnTestPoints) worst = std::max(worst, ((linear - quadratic) / 3) / (quadratic / (m - 6)));
+    const double rms = std::sqrt(linear / sw);
+    least_rms = std::min(least_rms, rms);
+    most_rms = std::max(most_rms, rms);
+  }
+  // Noise is the same on every face; a plane that collects another face's points is not.
+  if (most_rms > 2 * least_rms || dof < 3) return kTrend;
+  // Each plane on its own where each has the points for it; pooled over the planes otherwise
+  // (a corner of 24 neighbours has about 8 a plane).
+  if (fewest >= kOwnTestPoints) return worst;
+  return (trend / (3 * static_cast<double>(planes))) / (rest / dof);
 }
 
 Eigen::Vector3d FeatureFit::reported_normal() const {

@@ -31,6 +31,9 @@ void AnalysisParams::validate() const {
   require(weight_top >= 1, "weight_top", ">= 1");
   require(near_plane_fraction > 0, "near_plane_fraction", "> 0");
   require(feature_own_spread >= 0, "feature_own_spread", ">= 0");
+  require(feature_noise_floor >= 0, "feature_noise_floor", ">= 0");
+  require(feature_trend_ratio >= 0, "feature_trend_ratio", ">= 0");
+  require(feature_on_spread >= 0, "feature_on_spread", ">= 0");
   require(bowl_flat_angle >= 0 && bowl_flat_angle < bowl_curved_angle && bowl_curved_angle < pi / 2,
           "bowl_flat_angle/bowl_curved_angle", "0 <= flat < curved < pi/2");
   require(bowl_penalty >= 0, "bowl_penalty", ">= 0");
@@ -260,6 +263,13 @@ const std::vector<Field>& fields() {
       real_field("feature_own_spread", "6",
                  "a plane's own points are farther than this * RMS scatter from every other plane",
                  &AnalysisParams::feature_own_spread),
+      real_field("feature_noise_floor", "6",
+                 "a model's dense ring need not split where its planes' RMS residual is above this * l_a ...",
+                 &AnalysisParams::feature_noise_floor),
+      real_field("feature_trend_ratio", "6", "... and the F statistic of a quadratic trend in it is below this (noise)",
+                 &AnalysisParams::feature_trend_ratio),
+      real_field("feature_on_spread", "6", "at a noisy fit d lies on the planes within this * their RMS residual",
+                 &AnalysisParams::feature_on_spread),
       enum_field("adaptive_k", "6.1", "retries with other k: auto (gaps; full with features), gaps, full or off",
                  &AnalysisParams::adaptive_k, kAdaptive),
       int_field("sphere_directions", "6.1", "extra starting normals when every smooth model is a boundary",

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <random>
 #include <span>
@@ -405,6 +406,42 @@ TEST(FeatureModels, ARowLyingAcrossBothFacesIsNotAThirdPlane) {
   // The same row is a plane of its own under the eq. 8 distance alone: the test can fail.
   p.feature_own_spread = 0;
   EXPECT_TRUE(fit_feature(nb, seeds, p).fitted());
+}
+
+// A 90-degree edge sampled on a 7 x 7 grid per face around d, heights given per face.
+Neighbourhood edge_patch(const std::function<double(double, double)>& height, const AnalysisParams& p) {
+  std::vector<Eigen::Vector3d> q;
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) {
+      if (i == 0) continue;  // the crease itself: d only
+      const double u = 0.1 * std::abs(i), w = 0.1 * j, e = height(u, w);
+      q.push_back(i < 0 ? Eigen::Vector3d(-u, w, e) : Eigen::Vector3d(e, w, -u));  // faces z = 0, x = 0
+    }
+  Neighbourhood nb;
+  nb.assign(Eigen::Vector3d::Zero(), q, p);
+  return nb;
+}
+
+TEST(FeatureModels, NoiseOnThePlanesHasNoTrendAndCurvedFacesHave) {
+  // residual_trend_ratio tells noise (the split of the dense ring is then relaxed, and d lies on
+  // every plane within its noise) from faces that bend (a misfit that must stay a misfit).
+  AnalysisParams p;
+  const std::array<Eigen::Vector3d, 2> seeds{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 0.02);
+  const Neighbourhood noisy = edge_patch([&](double, double) { return noise(rng); }, p);
+  const FeatureFit fn = fit_feature(noisy, seeds, p);
+  ASSERT_TRUE(fn.fitted());
+  EXPECT_LT(residual_trend_ratio(noisy, fn), p.feature_trend_ratio);
+  EXPECT_TRUE(fn.noisy);
+  // Each face bends away (height 0.6 u^2 + 0.3 w^2 - 0.02), no noise: the same RMS residual
+  // order, all of it a trend.
+  const Neighbourhood bent = edge_patch([](double u, double w) { return 0.6 * u * u + 0.3 * w * w - 0.02; }, p);
+  const FeatureFit fb = fit_feature(bent, seeds, p);
+  ASSERT_TRUE(fb.fitted());
+  EXPECT_GT(fb.plane_residual, p.feature_noise_floor);  // the floor alone would not tell them apart
+  EXPECT_GT(residual_trend_ratio(bent, fb), 10 * p.feature_trend_ratio);
+  EXPECT_FALSE(fb.noisy);
 }
 
 }  // namespace

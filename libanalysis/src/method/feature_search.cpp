@@ -74,8 +74,9 @@ void add_feature_seeds(SearchState& s, const RingMembers& ring, const Eigen::Vec
   }
 }
 
-// The feature model's normal cross-validated both ways; leaves its ring in s.ring.
-bool feature_is_valid(SearchState& s, const FeatureFit& f) {
+// The section 4 check with the feature model's normal: the ring built with it is valid under it
+// and gives back that normal. Leaves the ring in s.ring and its projection in s.proj.
+bool feature_normal_is_valid(SearchState& s, const FeatureFit& f) {
   const AnalysisParams& p = s.params;
   {
     const StageTimer timer(s.times, &StageTimes::one_ring);
@@ -88,14 +89,19 @@ bool feature_is_valid(SearchState& s, const FeatureFit& f) {
     back = normal_from_ring(s.ring_nb, s.proj, s.ring, p);
   }
   const StageTimer timer(s.times, &StageTimes::validation);
-  if (!(back.squaredNorm() > 0 && back.dot(f.normal) > p.min_normal_dot &&
-        ring_is_valid_under(s.ring_nb, s.proj, s.ring, s.scratch)))
-    return false;
-  wedge_normals(s.ring_nb, s.proj, s.ring, s.wedge_normal);
-  return wedges_match_planes(s.wedge_normal, f, p);
+  return back.squaredNorm() > 0 && back.dot(f.normal) > p.min_normal_dot &&
+         ring_is_valid_under(s.ring_nb, s.proj, s.ring, s.scratch);
 }
 
 }  // namespace
+
+bool feature_ring_splits(SearchState& s, const RingMembers& ring, const TangentProjection& proj) {
+  if (!s.feature_split_each_ring) return true;
+  // A ring with a gap does not go round d, so its wedges say little about the faces around it.
+  if (largest_wedge(proj, ring) > s.params.boundary_wedge_angle) return false;
+  wedge_normals(s.ring_nb, proj, ring, s.wedge_normal);
+  return wedges_match_planes(s.wedge_normal, s.features[static_cast<std::size_t>(s.fixed_feature)], s.params);
+}
 
 void search_features(SearchState& s) {
   s.seeds.clear();
@@ -106,6 +112,7 @@ void search_features(SearchState& s) {
   if (s.noisy) return;
   if (s.have_smooth) add_feature_seeds(s, s.best_smooth.ring, s.best_smooth.normal);
   for (std::size_t c = 0; c < s.initial_count; ++c) add_feature_seeds(s, s.initial[c].ring, s.initial[c].normal);
+  const bool surrounded = s.have_smooth && !s.best_smooth.gap;  // see the split below
   for (std::size_t i = 0; i < s.seeds.size() && s.features.size() < kMaxFeatures; ++i) {
     const auto planes = static_cast<std::size_t>(s.seed_planes[i]);
     FeatureFit f;
@@ -117,14 +124,29 @@ void search_features(SearchState& s) {
     if (std::any_of(s.features.begin(), s.features.end(),
                     [&](const FeatureFit& g) { return same_planes(f, g, s.params.refit_dot); }))
       continue;
-    if (!feature_is_valid(s, f)) continue;
+    if (!feature_normal_is_valid(s, f)) continue;
+    // The split into consecutive wedge groups (section 6). Under noise the thin wedges of a dense
+    // ring of 15-20 members have normals far from both faces, while the optimised rings of 5-7
+    // members split cleanly. So where the model's planes fit to within noise (a residual without
+    // a trend) at a point the smooth search found surrounded (its best ring has no gap), a model
+    // whose dense ring does not split still runs, and the split is asked of every ring it tries
+    // instead: the paper's "only try one-rings which are valid ... we additionally check". On
+    // clean data, and at a boundary, where a partial ring of a curved surface splits into groups
+    // trivially, the dense ring must split (docs/decisions.md, "Which ring must split").
+    wedge_normals(s.ring_nb, s.proj, s.ring, s.wedge_normal);
+    const bool dense_splits = wedges_match_planes(s.wedge_normal, f, s.params);
+    if (!dense_splits && !(surrounded && f.noisy)) continue;
     s.features.push_back(f);
     s.fixed_feature = static_cast<int>(s.features.size() - 1);
-    consider(s, s.ring, f.normal, s.proj);
+    s.feature_split_each_ring = !dense_splits;
+    s.feature_ring_found = false;
+    if (dense_splits) consider(s, s.ring, f.normal, s.proj);
     s.feature_start.ring = s.ring;  // reuses its capacity
     s.feature_start.normal = f.normal;
     for (int restart = 0; restart < s.params.restarts; ++restart) optimise_ring(s, s.feature_start, restart);
+    s.feature_split_each_ring = false;
     s.fixed_feature = -1;
+    if (!s.feature_ring_found) s.features.pop_back();  // no candidate refers to it
   }
 }
 

@@ -26,7 +26,10 @@ void consider(SearchState& s, const RingMembers& ring, const Eigen::Vector3d& no
   const bool feature = s.fixed_feature >= 0;
   // A feature's ring is scored as it lies on the folded faces (unfolded), not foreshortened by
   // the projection along the average normal (docs/decisions.md, "One-ring score at features").
-  if (feature) unfold_ring(s.ring_nb, ring, s.unfolded);
+  if (feature) {
+    unfold_ring(s.ring_nb, ring, s.unfolded);
+    s.feature_ring_found = true;
+  }
   const double ep = ring_score(feature ? s.unfolded : proj, ring, s.params).total;
   const double es =
       feature ? s.features[static_cast<std::size_t>(s.fixed_feature)].score : shape_fit(s, normal).best_score();

@@ -45,7 +45,8 @@ bool removable(const SearchState& s, const RingMembers& ring, std::size_t pos) {
 bool try_prefix(SearchState& s, const RingMembers& start, std::size_t count, const Eigen::Vector3d& normal) {
   // The round's start ring without the first `count` removed points. A smooth candidate is
   // validated with the normal it yields (s.proj is the projection the removals were chosen under);
-  // a feature candidate keeps its model's normal and must stay valid under it (section 6).
+  // a feature candidate keeps its model's normal, must stay valid under it and, where asked, its
+  // wedges must split into its planes' groups (section 6).
   const AnalysisParams& p = s.params;
   s.trial.clear();
   const auto removed_end = s.removed.begin() + static_cast<std::ptrdiff_t>(count);
@@ -55,7 +56,7 @@ bool try_prefix(SearchState& s, const RingMembers& start, std::size_t count, con
     bool valid = false;
     {
       const StageTimer timer(s.times, &StageTimes::validation);
-      valid = ring_is_valid_under(s.ring_nb, s.proj, s.trial, s.scratch);
+      valid = ring_is_valid_under(s.ring_nb, s.proj, s.trial, s.scratch) && feature_ring_splits(s, s.trial, s.proj);
     }
     if (valid) {
       consider(s, s.trial, normal, s.proj);

@@ -96,6 +96,8 @@ struct SearchState {
   std::vector<Eigen::Vector3d> ridge_dirs;
   int fixed_feature = -1;   // >= 0 while optimising a feature candidate (its normal is fixed)
   Candidate feature_start;  // the feature candidate's first ring
+  bool feature_split_each_ring = false;  // every ring of the current feature model must split
+  bool feature_ring_found = false;       // a ring of the current feature model joined the candidates
   std::vector<Eigen::Vector3d> sphere_dirs;
 
   // Section 6.1
@@ -145,6 +147,11 @@ bool smooth_is_boundary(const SearchState& s, const Candidate& c);
 /// feature_search.cpp (section 6): edge and corner models seeded by the rings' wedges, validated
 /// both ways, joining the candidates with their normal fixed.
 void search_features(SearchState& s);
+
+/// The other direction of a feature candidate's cross-validation (section 6): walking around
+/// `ring` under `proj`, its wedges split into consecutive groups matching the planes of
+/// s.features[s.fixed_feature]. Always true unless s.feature_split_each_ring.
+bool feature_ring_splits(SearchState& s, const RingMembers& ring, const TangentProjection& proj);
 
 /// final_choice.cpp (section 6): the reported normal, ring, class, scores and confidence.
 /// Sets s.result_gap. `fallback_normal` is used when no pair was valid.

@@ -41,6 +41,9 @@ struct FeatureFit {
   /// Bit p set when d lies on plane p: the planes within params.feature_on_fraction * l_a of the
   /// plane nearest to d (docs/decisions.md, "Which normal at a sharp feature").
   unsigned planes_of_d = 0;
+  /// The planes fit to within noise: their residual is above params.feature_noise_floor * l_a and
+  /// has no trend (residual_trend_ratio below params.feature_trend_ratio).
+  bool noisy = false;
 
   [[nodiscard]] bool fitted() const { return plane_count > 0; }
   /// d lies on one plane only (a face near the feature, not the feature itself).
@@ -53,6 +56,15 @@ struct FeatureFit {
 /// Fits an edge (2 seeds) or a corner (3 seeds) model to Q from seed plane normals through d.
 /// \pre seeds.size() is 2 or 3, unit vectors.
 FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> seeds, const AnalysisParams& params);
+
+/// Whether the fitted planes' residual has a trend, as the largest F statistic over the planes:
+/// for each plane, over its m points of Q (those nearest to it), the weighted residual sums of
+/// squares after a fit of 1, u, v (in-plane coordinates), L, and after a fit of 1, u, v, u^2, uv,
+/// v^2, R: F = ((L - R) / 3) / (R / (m - 6)). Noise gives F near 1 (95th percentile about 4-5 at
+/// these sizes); a curved face or a misfit leaves a trend and a large F. Infinite (a trend) when
+/// a plane has fewer than 9 points or a residual is zero, or when one plane's RMS residual is over
+/// twice another's (noise is the same on every face).
+double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit);
 
 /// The unit normals of the wedges (d, p_i, p_i+1) of a one-ring; a gap wedge (pi or more in the
 /// projection) gets the zero vector.

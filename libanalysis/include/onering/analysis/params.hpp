@@ -139,6 +139,17 @@ struct AnalysisParams {
   /// A point is a feature plane's own only if every other plane is farther than this many times
   /// that plane's RMS scatter (and the eq. 8 distance). Not in the paper (docs/decisions.md).
   double feature_own_spread = 3.0;
+  /// A model whose dense ring does not split into its planes' wedge groups is still tried, with
+  /// the split asked of every ring it optimises, where the residual of its planes is noise: above
+  /// feature_noise_floor * l_a (RMS) and without a trend: the F statistic of a quadratic trend
+  /// over each plane (residual_trend_ratio) below feature_trend_ratio (a curved surface or a
+  /// misfit leaves a trend). Under noise the thin wedges of a dense ring are far from both faces
+  /// (docs/decisions.md, "Which ring must split"). Not in the paper.
+  double feature_noise_floor = 0.01;
+  double feature_trend_ratio = 4;
+  /// At such a noisy fit, d lies on every plane within this many times the plane's RMS residual
+  /// of the nearest (and within feature_on_fraction * l_a, as on clean data).
+  double feature_on_spread = 2;
 
   // --- Modified search (section 6.1) ------------------------------------------------------------
   AdaptiveK adaptive_k = AdaptiveK::Auto;  ///< docs/decisions.md, "Adaptive neighbourhoods"
