@@ -2,6 +2,7 @@
 
 #include "onering/reconstruct/edge_swaps.hpp"
 
+#include "mesh_assembly.hpp"
 #include "onering/core/error.hpp"
 
 #include <Eigen/Geometry>
@@ -22,10 +23,7 @@ namespace {
 
 using V3 = Eigen::Vector3d;
 
-V3 point(const Mesh& m, OpenMesh::VertexHandle v) {
-  const Mesh::Point& p = m.point(v);
-  return {p[0], p[1], p[2]};
-}
+using detail::point;
 
 double angle_at(const V3& apex, const V3& u, const V3& v) {
   const V3 a = u - apex, b = v - apex;

@@ -21,9 +21,15 @@ using V3 = Eigen::Vector3d;
 using VH = OpenMesh::VertexHandle;
 using FH = OpenMesh::FaceHandle;
 
-V3 point(const Mesh& m, VH v) {
-  const Mesh::Point& p = m.point(v);
-  return {p[0], p[1], p[2]};
+using detail::point;
+
+// The face (a, b, c)'s area vector dotted with the sum of its corners' normals: negative when the
+// face points against them.
+double agreement(const Mesh& m, std::span<const std::uint32_t> point_of, std::span<const V3> normals, VH a, VH b,
+                 VH c) {
+  const V3 n = (point(m, b) - point(m, a)).cross(point(m, c) - point(m, a));
+  return n.dot(normals[point_of[static_cast<std::size_t>(a.idx())]] + normals[point_of[static_cast<std::size_t>(b.idx())]] +
+               normals[point_of[static_cast<std::size_t>(c.idx())]]);
 }
 
 // Triangles judged by their corners' analysis normals.
@@ -36,10 +42,7 @@ class Judge {
 
   // Against the sum of its corners' normals. A degenerate triangle counts as against here: a move
   // must not trade a folded face for a flat one.
-  [[nodiscard]] bool bad(VH a, VH b, VH c) const {
-    const V3 n = (point(m_, b) - point(m_, a)).cross(point(m_, c) - point(m_, a));
-    return !(n.dot(normal(a) + normal(b) + normal(c)) > 0);
-  }
+  [[nodiscard]] bool bad(VH a, VH b, VH c) const { return !(agreement(m_, point_of_, normals_, a, b, c) > 0); }
   [[nodiscard]] bool bad(FH f) const {
     auto it = m_.cfv_begin(f);
     const VH a = *it, b = *++it, c = *++it;
@@ -69,11 +72,7 @@ std::size_t count_faces_against(const Mesh& m, std::span<const std::uint32_t> po
   for (const auto f : m.faces()) {
     auto it = m.cfv_begin(f);
     const auto a = *it, b = *++it, c = *++it;
-    const V3 n = (point(m, b) - point(m, a)).cross(point(m, c) - point(m, a));
-    const V3 corner = normals[point_of[static_cast<std::size_t>(a.idx())]] +
-                      normals[point_of[static_cast<std::size_t>(b.idx())]] +
-                      normals[point_of[static_cast<std::size_t>(c.idx())]];
-    count += n.dot(corner) < 0;
+    count += agreement(m, point_of, normals, a, b, c) < 0;
   }
   return count;
 }
@@ -85,14 +84,13 @@ FoldRepairReport repair_folds(Mesh& m, std::span<const std::uint32_t> point_of, 
   r.against_before = r.against_after = count_faces_against(m, point_of, normals);
   if (!p.enabled || r.against_before == 0 || m.n_vertices() < 5) return r;
   const Judge judge(m, point_of, normals);
-  std::vector<V3> pos(m.n_vertices());
-  for (const auto v : m.vertices()) pos[static_cast<std::size_t>(v.idx())] = point(m, v);
+  const std::vector<V3> pos = mesh_positions(m);
   const KnnIndex index(pos);
   const std::size_t k = std::min(p.candidates + 1, pos.size());
   std::vector<std::uint32_t> near(k);
   std::vector<double> d2(k);
   // Buffers reused by every move.
-  std::vector<FH> star, seen;
+  std::vector<FH> star;
   std::vector<VH> ring;
   std::vector<std::array<VH, 3>> ears;
   for (int round = 0; round < p.rounds; ++round) {
@@ -144,24 +142,17 @@ FoldRepairReport repair_folds(Mesh& m, std::span<const std::uint32_t> point_of, 
       // all three faces with their corners' normals.
       const V3& pv = pos[static_cast<std::size_t>(v.idx())];
       const std::size_t found = index.nearest(pv, k, near.data(), d2.data());
+      auto sound_split = [&](FH f) {
+        if (std::find(star.begin(), star.end(), f) != star.end()) return false;
+        auto it = m.cfv_begin(f);
+        const VH x = *it, y = *++it, z = *++it;
+        return !judge.bad(x, y, v) && !judge.bad(y, z, v) && !judge.bad(z, x, v);
+      };
       FH target;
       double target_d = std::numeric_limits<double>::infinity();
-      seen.clear();
-      for (std::size_t j = 0; j < found; ++j) {
-        if (near[j] == static_cast<std::uint32_t>(v.idx())) continue;
-        for (const FH f : m.vf_range(m.vertex_handle(static_cast<int>(near[j])))) {
-          if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
-          seen.push_back(f);
-          if (std::find(star.begin(), star.end(), f) != star.end()) continue;
-          auto it = m.cfv_begin(f);
-          const VH x = *it, y = *++it, z = *++it;
-          if (judge.bad(x, y, v) || judge.bad(y, z, v) || judge.bad(z, x, v)) continue;
-          const double d = detail::distance2_to_triangle(pv, pos[static_cast<std::size_t>(x.idx())],
-                                                         pos[static_cast<std::size_t>(y.idx())],
-                                                         pos[static_cast<std::size_t>(z.idx())]);
-          if (d < target_d || (d == target_d && f.idx() < target.idx())) target_d = d, target = f;
-        }
-      }
+      for (std::size_t j = 0; j < found; ++j)
+        if (near[j] != static_cast<std::uint32_t>(v.idx()))
+          detail::nearest_face_around(m, m.vertex_handle(static_cast<int>(near[j])), pv, sound_split, target, target_d);
       if (!target.is_valid()) continue;
       // The move: v's star out, the ears in, v into the target face.
       for (const FH f : star) m.delete_face(f, false);

@@ -13,15 +13,6 @@
 
 namespace onering::detail {
 
-namespace {
-
-Eigen::Vector3d point(const Mesh& m, OpenMesh::VertexHandle v) {
-  const Mesh::Point& p = m.point(v);
-  return {p[0], p[1], p[2]};
-}
-
-}  // namespace
-
 // Squared distance from p to triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
 double distance2_to_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                              const Eigen::Vector3d& c) {
@@ -105,12 +96,7 @@ std::vector<std::array<std::uint32_t, 3>> insert_vertices(Mesh& m, std::span<con
     OpenMesh::FaceHandle best;
     double best_d = std::numeric_limits<double>::infinity();
     auto consider = [&](OpenMesh::VertexHandle u) {
-      for (const auto fh : m.vf_range(u)) {
-        auto fv = m.fv_begin(fh);
-        const Eigen::Vector3d a = point(m, *fv), b = point(m, *++fv), c = point(m, *++fv);
-        const double d = distance2_to_triangle(pos[v], a, b, c);
-        if (d < best_d || (d == best_d && fh.idx() < best.idx())) best_d = d, best = fh;
-      }
+      nearest_face_around(m, u, pos[v], [](OpenMesh::FaceHandle) { return true; }, best, best_d);
     };
     for (std::size_t j = 0; j < found; ++j)
       if (near[j] != v && !m.is_isolated(m.vertex_handle(static_cast<int>(near[j]))))

@@ -36,10 +36,7 @@ class StepClock {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-Eigen::Vector3d point(const Mesh& m, OpenMesh::VertexHandle v) {
-  const Mesh::Point& p = m.point(v);
-  return {p[0], p[1], p[2]};
-}
+using detail::point;
 
 // Vertex normals: the analysis normal of each point, except where it points against the mesh's
 // own area-weighted vertex normal (a point whose analysis normal is wrong): there the mesh's.
@@ -210,12 +207,7 @@ SphericalEmbedding spherical_embedding(const PointSet& points, const PointAnalys
     r.folds.moved += folds.moved;
     r.folds.rounds += folds.rounds;
     if (folds.moved == 0) break;
-    const EdgeSwapReport again = swap_edges(out.mesh, point_of, g, a.normals, p.swaps);
-    r.swaps.untangling += again.untangling;
-    r.swaps.ring += again.ring;
-    r.swaps.delaunay += again.delaunay;
-    r.swaps.refused += again.refused;
-    r.swaps.budget_spent = r.swaps.budget_spent || again.budget_spent;
+    r.swaps += swap_edges(out.mesh, point_of, g, a.normals, p.swaps);
     r.folds.against_after = count_faces_against(out.mesh, point_of, a.normals);
   }
   r.seconds.swaps = clock.lap();

@@ -48,6 +48,15 @@ struct EdgeSwapReport {
   std::size_t refused = 0;     ///< swaps the topology allowed but rule 2 refused
   bool budget_spent = false;
   [[nodiscard]] std::size_t total() const { return untangling + ring + delaunay; }
+  /// Adds another pass's counts (the budget is spent when either's was).
+  EdgeSwapReport& operator+=(const EdgeSwapReport& o) {
+    untangling += o.untangling;
+    ring += o.ring;
+    delaunay += o.delaunay;
+    refused += o.refused;
+    budget_spent = budget_spent || o.budget_spent;
+    return *this;
+  }
 };
 
 /// Swaps edges of a closed triangle mesh in place. Vertex v of the mesh is input point
