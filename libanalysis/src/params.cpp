@@ -39,6 +39,8 @@ void AnalysisParams::validate() const {
   require(bowl_penalty >= 0, "bowl_penalty", ">= 0");
   require(saddle_bin_angle_k > 0, "saddle_bin_angle_k", "> 0");
   require(saddle_bin_penalty >= 0, "saddle_bin_penalty", ">= 0");
+  require(saddle_bin_noise_band >= 0, "saddle_bin_noise_band", ">= 0");
+  require(saddle_signal_ratio >= 0, "saddle_signal_ratio", ">= 0");
   require(edge_min_angle > 0 && edge_min_angle < pi, "edge_min_angle", "in (0, pi)");
   require(corner_min_angle > 0 && corner_min_angle < pi, "corner_min_angle", "in (0, pi)");
   require(boundary_wedge_angle > 0 && boundary_wedge_angle < 2 * pi, "boundary_wedge_angle", "in (0, 2 pi)");
@@ -241,6 +243,10 @@ const std::vector<Field>& fields() {
                  &AnalysisParams::saddle_bin_angle_k),
       real_field("saddle_bin_penalty", "5", "penalty per saddle bin with points above and below",
                  &AnalysisParams::saddle_bin_penalty),
+      real_field("saddle_bin_noise_band", "5", "saddle bins count heights beyond this many RMS residuals of the saddle fit (not in the paper)",
+                 &AnalysisParams::saddle_bin_noise_band),
+      real_field("saddle_signal_ratio", "5", "flat over saddle squared residual from which the saddle bins allow for noise (not in the paper)",
+                 &AnalysisParams::saddle_signal_ratio),
       {"features", "6", "specialised models: none, edges, corners, boundaries (comma list) or all",
        [](const AnalysisParams& p) { return features_name(p.features); },
        [](AnalysisParams& p, std::string_view v) { p.features = parse_features(v); }},

@@ -277,9 +277,19 @@ ShapeFit fit_shape_models(const Neighbourhood& q, const Eigen::Vector3d& n, cons
     // when it holds a point clearly above and one clearly below the plane.
     const double bin_width = params.saddle_bin_angle_k / static_cast<double>(q.size());
     const auto bins = static_cast<std::size_t>(std::clamp(std::floor(2 * kPi / bin_width), 1.0, 64.0));
+    // "Clearly" above or below: outside the near-plane band of eq. 8, widened to
+    // saddle_bin_noise_band times the saddle fit's RMS residual where the saddle explains Q
+    // much better than the plane (flat residual^2 >= saddle_signal_ratio times the saddle's).
+    // Under normal noise, points scatter across the plane in every direction and fill the bins
+    // with both signs, which penalised true saddles as noise; pure noise, which the saddle fits
+    // hardly better than the plane, keeps the printed test (docs/decisions.md, "Saddle bins
+    // under noise").
+    const double flat_r = fit.model[0].residual, saddle_r = fit.model[3].residual;
+    const bool saddle_signal = mask[0] && flat_r * flat_r >= params.saddle_signal_ratio * saddle_r * saddle_r;
+    const double clear = saddle_signal ? std::max(near, params.saddle_bin_noise_band * saddle_r * scale) : near;
     std::uint64_t above = 0, below = 0;
     for (std::size_t j = 0; j < k; ++j) {
-      if (std::abs(h[j]) < near || rho[j] <= 0) continue;
+      if (std::abs(h[j]) < clear || rho[j] <= 0) continue;
       double t = detail::fast_atan2(ty[j], tx[j]) - bin_start;
       t -= 2 * kPi * std::floor(t / (2 * kPi));  // in [0, 2 pi)
       auto b = static_cast<std::size_t>(t / (2 * kPi) * static_cast<double>(bins));

@@ -114,6 +114,27 @@ TEST(ShapeModels, NoisyNeighbourhoodIsNotASaddle) {
   EXPECT_GT(f.of(SmoothModel::Saddle).score, fit_shape_models(nb, Eigen::Vector3d::UnitZ(), no_bins).of(SmoothModel::Saddle).score);
 }
 
+TEST(ShapeModels, NoisySaddleKeepsItsLabelWhereTheBinsAllowForTheNoise) {
+  // A saddle with normal noise: points scatter across the plane, so under the printed bin test
+  // (heights beyond eq. 8's band) the up and down directions hold points of both signs. The
+  // noise band (docs/decisions.md, "Saddle bins under noise") counts only heights beyond three
+  // RMS residuals of the saddle fit, which the curvature reaches and the noise does not.
+  std::mt19937_64 rng(10);
+  std::normal_distribution<double> noise(0, 1);
+  const Neighbourhood nb = lifted([&](double x, double y) { return 1.0 * (x * x - y * y) + 0.08 * noise(rng); });
+  const AnalysisParams p;
+  AnalysisParams printed;
+  printed.saddle_bin_noise_band = 0;
+  AnalysisParams no_bins;
+  no_bins.saddle_bin_penalty = 0;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const ShapeFit f = fit_shape_models(nb, up, p), g = fit_shape_models(nb, up, printed);
+  EXPECT_EQ(f.best, SmoothModel::Saddle);
+  EXPECT_DOUBLE_EQ(f.of(SmoothModel::Saddle).score, fit_shape_models(nb, up, no_bins).of(SmoothModel::Saddle).score);
+  EXPECT_GT(g.of(SmoothModel::Saddle).score, f.of(SmoothModel::Saddle).score + 0.15);  // bad bins under the printed test
+  EXPECT_NE(g.best, SmoothModel::Saddle);
+}
+
 TEST(ShapeModels, PrintedTwoBowlSaddleLeavesAResidualOnAnExactSaddle) {
   // Why the principal saddle is the default (docs/decisions.md): each group's height varies
   // with angle (h ~ r^2 cos 2 phi), which one radial bowl cannot follow.

@@ -119,6 +119,14 @@ struct AnalysisParams {
   SaddleModel saddle_model = SaddleModel::Principal;
   double saddle_bin_angle_k = 4 * std::numbers::pi;  ///< saddle bins are saddle_bin_angle_k / k radians wide
   double saddle_bin_penalty = 0.1;                   ///< per bin holding points both above and below
+  /// Where the saddle explains Q much better than the plane (see saddle_signal_ratio), a point
+  /// counts for a bin only when its height is beyond max(eq. 8's near band, this times the
+  /// saddle fit's RMS residual): three noise deviations. Not in the paper (docs/decisions.md,
+  /// "Saddle bins under noise"); 0 gives the printed test.
+  double saddle_bin_noise_band = 3;
+  /// The flat model's squared residual over the saddle's from which the saddle is signal, not
+  /// noise (pure noise: about 1.1 with 25 points).
+  double saddle_signal_ratio = 4;
 
   // --- Edges, corners, boundaries (section 6) ---------------------------------------------------
   Features features = Features::None;
