@@ -159,7 +159,7 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   // is within feature_on_spread times the plane's RMS residual: at a noisy corner d otherwise lies
   // on one or two of the three faces, and the reported normal is 35-55 degrees off.
   fit.noisy = fit.plane_residual > params.feature_noise_floor &&
-              residual_trend_ratio(q, fit) < params.feature_trend_ratio;
+              residual_trend_ratio(q, fit, params) < params.feature_trend_ratio;
   auto on_tolerance = [&](std::size_t p) {
     const double tol = params.feature_on_fraction * la;
     return fit.noisy ? std::max(tol, params.feature_on_spread * fit.planes[p].fit_score * la) : tol;
@@ -186,9 +186,10 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   return fit;
 }
 
-double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit) {
+double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit, const AnalysisParams& params) {
   constexpr int kMinPoints = 7;      // 6 coefficients and a degree of freedom left
   constexpr int kOwnTestPoints = 9;  // enough for a test of each plane on its own
+  constexpr int kRmsPoints = 4;      // a plane's 3 coefficients and a degree of freedom: an RMS
   constexpr double kTrend = std::numeric_limits<double>::infinity();
   const auto planes = static_cast<std::size_t>(fit.plane_count);
   if (planes == 0) return kTrend;
@@ -217,24 +218,28 @@ double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit) {
       sw += wt;
       ++m;
     }
-    if (m < kMinPoints) return kTrend;
+    if (m < kRmsPoints) return kTrend;
     // Residual sums of squares of the nested least-squares fits: rr - b' a^-1 b.
     const Eigen::Matrix3d a3 = a.topLeftCorner<3, 3>();
     const Eigen::Vector3d b3 = b.head<3>();
     const double linear = std::max(0.0, rr - b3.dot(a3.ldlt().solve(b3)));
+    if (!(linear > 1e-24 * la * la)) return kTrend;
+    const double rms = std::sqrt(linear / sw);
+    least_rms = std::min(least_rms, rms);
+    most_rms = std::max(most_rms, rms);
+    // A plane of 4-6 points (a corner's third face, often) has too few for a quadratic, but its
+    // RMS still takes part in the equal-noise test below; the trend is tested on the others.
+    if (m < kMinPoints) continue;
     const double quadratic = std::clamp(rr - b.dot(a.ldlt().solve(b)), 0.0, linear);
-    if (!(linear > 1e-24 * la * la) || !(quadratic > 0)) return kTrend;
+    if (!(quadratic > 0)) return kTrend;
     trend += linear - quadratic;
     rest += quadratic;
     dof += m - 6;
     fewest = std::min(fewest, m);
     if (m >= kOwnTestPoints) worst = std::max(worst, ((linear - quadratic) / 3) / (quadratic / (m - 6)));
-    const double rms = std::sqrt(linear / sw);
-    least_rms = std::min(least_rms, rms);
-    most_rms = std::max(most_rms, rms);
   }
   // Noise is the same on every face; a plane that collects another face's points is not.
-  if (most_rms > 2 * least_rms || dof < 3) return kTrend;
+  if (most_rms > params.feature_noise_rms_ratio * least_rms || dof < 3) return kTrend;
   // Each plane on its own where each has the points for it; pooled over the planes otherwise
   // (a corner of 24 neighbours has about 8 a plane).
   if (fewest >= kOwnTestPoints) return worst;

@@ -33,6 +33,7 @@ void AnalysisParams::validate() const {
   require(feature_own_spread >= 0, "feature_own_spread", ">= 0");
   require(feature_noise_floor >= 0, "feature_noise_floor", ">= 0");
   require(feature_trend_ratio >= 0, "feature_trend_ratio", ">= 0");
+  require(feature_noise_rms_ratio >= 1, "feature_noise_rms_ratio", ">= 1");
   require(feature_on_spread >= 0, "feature_on_spread", ">= 0");
   require(bowl_flat_angle >= 0 && bowl_flat_angle < bowl_curved_angle && bowl_curved_angle < pi / 2,
           "bowl_flat_angle/bowl_curved_angle", "0 <= flat < curved < pi/2");
@@ -274,6 +275,8 @@ const std::vector<Field>& fields() {
                  &AnalysisParams::feature_noise_floor),
       real_field("feature_trend_ratio", "6", "... and the F statistic of a quadratic trend in it is below this (noise)",
                  &AnalysisParams::feature_trend_ratio),
+      real_field("feature_noise_rms_ratio", "6", "... and no plane's RMS residual is above this times another's",
+                 &AnalysisParams::feature_noise_rms_ratio),
       real_field("feature_on_spread", "6", "at a noisy fit d lies on the planes within this * their RMS residual",
                  &AnalysisParams::feature_on_spread),
       enum_field("adaptive_k", "6.1", "retries with other k: auto (gaps; full with features), gaps, full or off",

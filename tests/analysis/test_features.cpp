@@ -432,7 +432,7 @@ TEST(FeatureModels, NoiseOnThePlanesHasNoTrendAndCurvedFacesHave) {
   const Neighbourhood noisy = edge_patch([&](double, double) { return noise(rng); }, p);
   const FeatureFit fn = fit_feature(noisy, seeds, p);
   ASSERT_TRUE(fn.fitted());
-  EXPECT_LT(residual_trend_ratio(noisy, fn), p.feature_trend_ratio);
+  EXPECT_LT(residual_trend_ratio(noisy, fn, p), p.feature_trend_ratio);
   EXPECT_TRUE(fn.noisy);
   // Each face bends away (height 0.6 u^2 + 0.3 w^2 - 0.02), no noise: the same RMS residual
   // order, all of it a trend.
@@ -440,8 +440,45 @@ TEST(FeatureModels, NoiseOnThePlanesHasNoTrendAndCurvedFacesHave) {
   const FeatureFit fb = fit_feature(bent, seeds, p);
   ASSERT_TRUE(fb.fitted());
   EXPECT_GT(fb.plane_residual, p.feature_noise_floor);  // the floor alone would not tell them apart
-  EXPECT_GT(residual_trend_ratio(bent, fb), 10 * p.feature_trend_ratio);
+  EXPECT_GT(residual_trend_ratio(bent, fb, p), 10 * p.feature_trend_ratio);
   EXPECT_FALSE(fb.noisy);
+}
+
+TEST(FeatureModels, ANoisyCornerWithASmallFaceIsNoise) {
+  // The corner of the cube [-1, 0]^3 with noise, its third face holding 5 points: too few for the
+  // quadratic trend test of that face, enough for its RMS to join the equal-noise comparison
+  // (docs/decisions.md, "Small faces under noise"). The fit is noise, as on the other faces.
+  AnalysisParams p;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 0.01);
+  auto corner = [&](int small_face_points) {
+    std::vector<Eigen::Vector3d> q;
+    int small = 0;
+    for (int a = 1; a <= 3; ++a)
+      for (int b = 1; b <= 3; ++b) {
+        const double u = -0.1 * a, w = -0.1 * b;
+        q.emplace_back(u, w, noise(rng));  // face z = 0
+        q.emplace_back(noise(rng), u, w);  // face x = 0
+        if (small++ < small_face_points) q.emplace_back(u, noise(rng), w);  // face y = 0
+      }
+    Neighbourhood nb;
+    nb.assign(Eigen::Vector3d::Zero(), q, p);
+    return nb;
+  };
+  const std::array<Eigen::Vector3d, 3> seeds{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                             Eigen::Vector3d::UnitY()};
+  const Neighbourhood five = corner(5);
+  const FeatureFit f = fit_feature(five, seeds, p);
+  ASSERT_TRUE(f.fitted());
+  EXPECT_EQ(f.plane_count, 3);
+  EXPECT_LT(residual_trend_ratio(five, f, p), p.feature_trend_ratio);
+  EXPECT_TRUE(f.noisy);
+  // Three points fit a plane exactly: no RMS, no test, a misfit as before.
+  const Neighbourhood three = corner(3);
+  const FeatureFit g = fit_feature(three, seeds, p);
+  ASSERT_TRUE(g.fitted());
+  EXPECT_TRUE(std::isinf(residual_trend_ratio(three, g, p)));
+  EXPECT_FALSE(g.noisy);
 }
 
 }  // namespace

@@ -61,10 +61,12 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
 /// for each plane, over its m points of Q (those nearest to it), the weighted residual sums of
 /// squares after a fit of 1, u, v (in-plane coordinates), L, and after a fit of 1, u, v, u^2, uv,
 /// v^2, R: F = ((L - R) / 3) / (R / (m - 6)). Noise gives F near 1 (95th percentile about 4-5 at
-/// these sizes); a curved face or a misfit leaves a trend and a large F. Infinite (a trend) when
-/// a plane has fewer than 9 points or a residual is zero, or when one plane's RMS residual is over
-/// twice another's (noise is the same on every face).
-double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit);
+/// these sizes); a curved face or a misfit leaves a trend and a large F. Each plane is tested on its
+/// own when every plane has at least 9 points, else the sums are pooled over the planes of at
+/// least 7 (planes of 4-6 points only join the RMS comparison). Infinite (a trend) when a plane
+/// has fewer than 4 points or a residual is zero, or when one plane's RMS residual is over
+/// params.feature_noise_rms_ratio times another's (noise is the same on every face).
+double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit, const AnalysisParams& params);
 
 /// The unit normals of the wedges (d, p_i, p_i+1) of a one-ring; a gap wedge (pi or more in the
 /// projection) gets the zero vector.

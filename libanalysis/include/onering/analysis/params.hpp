@@ -155,6 +155,11 @@ struct AnalysisParams {
   /// (docs/decisions.md, "Which ring must split"). Not in the paper.
   double feature_noise_floor = 0.01;
   double feature_trend_ratio = 4;
+  /// ... and no plane's RMS residual is above this times another's: noise is the same on every
+  /// face, a plane that collects another face's points is not. 3, not 2: a corner's faces hold
+  /// 4-10 points each, and RMS estimates from so few scatter by a factor 2 between faces of
+  /// equal noise (docs/decisions.md, "Small faces under noise").
+  double feature_noise_rms_ratio = 3;
   /// At such a noisy fit, d lies on every plane within this many times the plane's RMS residual
   /// of the nearest (and within feature_on_fraction * l_a, as on clean data).
   double feature_on_spread = 2;
