@@ -195,7 +195,7 @@ double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit, const
   if (planes == 0) return kTrend;
   const double la = q.mean_distance;
   double least_rms = kTrend, most_rms = 0, trend = 0, rest = 0, worst = 0;
-  int dof = 0, fewest = std::numeric_limits<int>::max();
+  int dof = 0, tested = 0, fewest = std::numeric_limits<int>::max();
   for (std::size_t p = 0; p < planes; ++p) {
     const Eigen::Vector3d& n = fit.planes[p].normal;
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
@@ -224,9 +224,12 @@ double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit, const
     const Eigen::Vector3d b3 = b.head<3>();
     const double linear = std::max(0.0, rr - b3.dot(a3.ldlt().solve(b3)));
     if (!(linear > 1e-24 * la * la)) return kTrend;
-    const double rms = std::sqrt(linear / sw);
+    // Per degree of freedom (m - 3 after the plane's own three coefficients), so that faces of 4
+    // and of 12 points compare: without it a small face's RMS is low by sqrt((m - 3) / m).
+    const double rms = std::sqrt(linear / sw * m / (m - 3));
     least_rms = std::min(least_rms, rms);
     most_rms = std::max(most_rms, rms);
+    fewest = std::min(fewest, m);
     // A plane of 4-6 points (a corner's third face, often) has too few for a quadratic, but its
     // RMS still takes part in the equal-noise test below; the trend is tested on the others.
     if (m < kMinPoints) continue;
@@ -235,15 +238,15 @@ double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit, const
     trend += linear - quadratic;
     rest += quadratic;
     dof += m - 6;
-    fewest = std::min(fewest, m);
+    ++tested;
     if (m >= kOwnTestPoints) worst = std::max(worst, ((linear - quadratic) / 3) / (quadratic / (m - 6)));
   }
   // Noise is the same on every face; a plane that collects another face's points is not.
   if (most_rms > params.feature_noise_rms_ratio * least_rms || dof < 3) return kTrend;
-  // Each plane on its own where each has the points for it; pooled over the planes otherwise
-  // (a corner of 24 neighbours has about 8 a plane).
+  // Each plane on its own where each has the points for it; pooled over the tested planes
+  // otherwise (a corner of 24 neighbours has about 8 a plane).
   if (fewest >= kOwnTestPoints) return worst;
-  return (trend / (3 * static_cast<double>(planes))) / (rest / dof);
+  return (trend / (3 * static_cast<double>(tested))) / (rest / dof);
 }
 
 Eigen::Vector3d FeatureFit::reported_normal() const {

@@ -450,33 +450,43 @@ TEST(FeatureModels, ANoisyCornerWithASmallFaceIsNoise) {
   // (docs/decisions.md, "Small faces under noise"). The fit is noise, as on the other faces.
   AnalysisParams p;
   std::mt19937_64 rng(3);
-  std::normal_distribution<double> noise(0, 0.01);
-  auto corner = [&](int small_face_points) {
+  std::normal_distribution<double> noise(0, 1);
+  // The small face's points in an order whose first three are not collinear.
+  const std::array<std::array<int, 2>, 9> order{{{1, 1}, {2, 2}, {1, 3}, {3, 1}, {2, 3}, {1, 2}, {2, 1}, {3, 2}, {3, 3}}};
+  auto corner = [&](int small_face_points, double small_face_noise) {
     std::vector<Eigen::Vector3d> q;
-    int small = 0;
     for (int a = 1; a <= 3; ++a)
       for (int b = 1; b <= 3; ++b) {
         const double u = -0.1 * a, w = -0.1 * b;
-        q.emplace_back(u, w, noise(rng));  // face z = 0
-        q.emplace_back(noise(rng), u, w);  // face x = 0
-        if (small++ < small_face_points) q.emplace_back(u, noise(rng), w);  // face y = 0
+        q.emplace_back(u, w, 0.01 * noise(rng));  // face z = 0
+        q.emplace_back(0.01 * noise(rng), u, w);  // face x = 0
       }
+    for (int k = 0; k < small_face_points; ++k)  // face y = 0
+      q.emplace_back(-0.1 * order[static_cast<std::size_t>(k)][0], small_face_noise * noise(rng),
+                     -0.1 * order[static_cast<std::size_t>(k)][1]);
     Neighbourhood nb;
     nb.assign(Eigen::Vector3d::Zero(), q, p);
     return nb;
   };
   const std::array<Eigen::Vector3d, 3> seeds{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
                                              Eigen::Vector3d::UnitY()};
-  const Neighbourhood five = corner(5);
+  const Neighbourhood five = corner(5, 0.01);
   const FeatureFit f = fit_feature(five, seeds, p);
   ASSERT_TRUE(f.fitted());
   EXPECT_EQ(f.plane_count, 3);
   EXPECT_LT(residual_trend_ratio(five, f, p), p.feature_trend_ratio);
   EXPECT_TRUE(f.noisy);
+  // The small face takes part: five times the others' noise on it is not the same noise.
+  const Neighbourhood loud = corner(5, 0.05);
+  const FeatureFit l = fit_feature(loud, seeds, p);
+  ASSERT_TRUE(l.fitted());
+  EXPECT_TRUE(std::isinf(residual_trend_ratio(loud, l, p)));
+  EXPECT_FALSE(l.noisy);
   // Three points fit a plane exactly: no RMS, no test, a misfit as before.
-  const Neighbourhood three = corner(3);
+  const Neighbourhood three = corner(3, 0.01);
   const FeatureFit g = fit_feature(three, seeds, p);
   ASSERT_TRUE(g.fitted());
+  EXPECT_EQ(g.plane_count, 3);
   EXPECT_TRUE(std::isinf(residual_trend_ratio(three, g, p)));
   EXPECT_FALSE(g.noisy);
 }

@@ -64,7 +64,8 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
 /// these sizes); a curved face or a misfit leaves a trend and a large F. Each plane is tested on its
 /// own when every plane has at least 9 points, else the sums are pooled over the planes of at
 /// least 7 (planes of 4-6 points only join the RMS comparison). Infinite (a trend) when a plane
-/// has fewer than 4 points or a residual is zero, or when one plane's RMS residual is over
+/// has fewer than 4 points or a residual is zero, when the tested planes leave fewer than 3
+/// degrees of freedom, or when one plane's RMS residual (per degree of freedom) is over
 /// params.feature_noise_rms_ratio times another's (noise is the same on every face).
 double residual_trend_ratio(const Neighbourhood& q, const FeatureFit& fit, const AnalysisParams& params);
 

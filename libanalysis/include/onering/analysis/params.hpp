@@ -122,7 +122,8 @@ struct AnalysisParams {
   /// Where the saddle explains Q much better than the plane (see saddle_signal_ratio), a point
   /// counts for a bin only when its height is beyond max(eq. 8's near band, this times the
   /// saddle fit's RMS residual): three noise deviations. Not in the paper (docs/decisions.md,
-  /// "Saddle bins under noise"); 0 gives the printed test.
+  /// "Saddle bins under noise"); 0 gives the printed test. With saddle_model = two-bowls the
+  /// residual is the mean of the two bowls' RMS residuals.
   double saddle_bin_noise_band = 3;
   /// The flat model's squared residual over the saddle's from which the saddle is signal, not
   /// noise (pure noise: about 1.1 with 25 points).
