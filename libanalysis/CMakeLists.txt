@@ -22,6 +22,7 @@ onering_add_library(onering_analysis analysis
   src/method/feature_search.cpp
   src/method/final_choice.cpp
   src/method/adaptive_retry.cpp
+  src/method/misfit_fallback.cpp
   src/method/noise_refit.cpp
   src/analyze.cpp
   src/io/analysis_io.cpp

@@ -49,6 +49,8 @@ void AnalysisParams::validate() const {
   require(feature_on_fraction >= 0, "feature_on_fraction", ">= 0");
   require(feature_plane_angle >= 0 && feature_plane_angle < pi, "feature_plane_angle", "in [0, pi)");
   require(retry_score >= 0, "retry_score", ">= 0");
+  require(misfit_jet_ratio >= 0 && misfit_jet_ratio <= 1, "misfit_jet_ratio", "in [0, 1]");
+  require(misfit_jet_conditioning >= 0 && misfit_jet_conditioning <= 1, "misfit_jet_conditioning", "in [0, 1]");
   require(k_min >= 3 && k_min <= k && k <= k_max && k_max <= 255, "k_min/k_max", "3 <= k_min <= k <= k_max <= 255");
   require(k_step > 0 && k_step <= 1, "k_step", "in (0, 1]");
   require(max_retries >= 0, "max_retries", ">= 0");
@@ -284,6 +286,13 @@ const std::vector<Field>& fields() {
       int_field("sphere_directions", "6.1", "extra starting normals when every smooth model is a boundary",
                 &AnalysisParams::sphere_directions),
       real_field("retry_score", "6.1", "best score above this retries with other k", &AnalysisParams::retry_score),
+      real_field("misfit_jet_ratio", "-",
+                 "a smooth result above retry_score after the retries, whose search tilted a half disk shut, takes a "
+                 "jet normal whose models score below this x its score",
+                 &AnalysisParams::misfit_jet_ratio),
+      real_field("misfit_jet_conditioning", "-",
+                 "... when the jet's normal equations (unit diagonal) have no eigenvalue below this",
+                 &AnalysisParams::misfit_jet_conditioning),
       int_field("k_min", "6.1", "smallest k of the retries", &AnalysisParams::k_min),
       int_field("k_max", "6.1", "largest k of the retries", &AnalysisParams::k_max),
       real_field("k_step", "6.1", "k changes by this fraction of the current k per retry", &AnalysisParams::k_step),

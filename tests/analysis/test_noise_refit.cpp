@@ -301,6 +301,7 @@ SingleNeighbourhood single_neighbourhoods(synthetic::Shape shape, double normal_
   on.features = Features::All;
   AnalysisParams off = on;
   off.noise_refit = false;
+  off.misfit_jet_ratio = 0;  // the search's own normal: at a boundary the misfit fallback takes jets too
   SingleNeighbourhood out;
   int n = 0;
   for (const synthetic::Pattern pat : synthetic::kPatterns)

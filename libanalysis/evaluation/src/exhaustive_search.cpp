@@ -180,8 +180,9 @@ GapResult run_gap_comparison(const GapParams& params, const RunControl& control)
   AnalysisParams ap = params.analysis;
   ap.k = ap.shape_k = params.k;
   // The heuristic is compared with the optimum of its own objective: its ring and normal as the
-  // search leaves them, before a noisy neighbourhood's jet replaces the normal.
+  // search leaves them, before a noisy neighbourhood's jet or the misfit fallback's replaces it.
   ap.noise_refit = false;
+  ap.misfit_jet_ratio = 0;
   ap.validate();
   check(params.k <= params.search.max_k, "gap comparison: k = " + std::to_string(params.k) + " exceeds search.max_k");
 

@@ -52,7 +52,7 @@ Eigen::Vector3d on_side_of(const Eigen::Vector3d& x, const Eigen::Vector3d& ref)
 
 }  // namespace
 
-JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted) {
+JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning) {
   JetFit out;
   const std::size_t n = pts.size();
   if (n < 7) return out;
@@ -105,6 +105,11 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted) {
     const double w = weight(q);
     ata.noalias() += w * a * a.transpose();
     atz.noalias() += w * a * z;
+  }
+  if (conditioning) {
+    const Eigen::Matrix<double, 6, 1> scale = ata.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Eigen::Matrix<double, 6, 6> unit = scale.asDiagonal() * ata * scale.asDiagonal();
+    out.conditioning = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(unit, Eigen::EigenvaluesOnly).eigenvalues()[0];
   }
   ata.diagonal().array() += 1e-12 * (ata.trace() + 1.0);  // a flat or regular lattice stays solvable
   const Eigen::Matrix<double, 6, 1> coef = ata.ldlt().solve(atz);

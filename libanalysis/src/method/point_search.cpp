@@ -35,6 +35,8 @@ SearchState::SearchState(const AnalysisParams& p) : params(p) {
   trial.reserve(kmax);
   scratch.reserve(std::max<std::size_t>(kmax, static_cast<std::size_t>(p.wedges)));
   delta.reserve(kmax);
+  jet_points.reserve(kmax + 1);
+  jet_angles.reserve(kmax);
   member.reserve(kmax);
   best.ring.reserve(kmax);
   best_smooth.ring.reserve(kmax);
@@ -111,6 +113,7 @@ void analyse(SearchState& s, const Eigen::Vector3d& d, std::span<const Eigen::Ve
   search_once(s, starts);
   choose_final(s, starts[0], r);
   retry_with_other_sizes(s, d, starts, k, ks, r);
+  fall_back_on_misfit(s, d, k, ks, r);
 
   if (s.kept.size() != used) {  // translate ring indices back to `neighbours`
     for (int& idx : r.ring) {

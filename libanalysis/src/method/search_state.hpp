@@ -102,6 +102,8 @@ struct SearchState {
 
   // Section 6.1
   PointResult alt;          // a retry's result
+  std::vector<Eigen::Vector3d> jet_points;  // d and Q for the misfit fallback's jet
+  std::vector<double> jet_angles;           // Q's angles around d at a normal
   bool result_gap = false;  // the last final choice's ring fails the no-gap test
 };
 
@@ -164,6 +166,16 @@ AdaptiveK retry_mode(const AnalysisParams& p);
 /// neighbourhoods; a retry replaces `result` only when it resolves the trigger.
 void retry_with_other_sizes(SearchState& s, const Eigen::Vector3d& d, const std::array<Eigen::Vector3d, 3>& starts,
                             std::size_t k, std::size_t shape_k, PointResult& result);
+
+/// misfit_fallback.cpp: a smooth or boundary result still above retry_score after the retries
+/// takes the normal of a jet over d and the first max(k, shape_k) kept neighbours where the
+/// search tilted a half disk shut (Q has a gap around d at the jet's normal, none at the
+/// result's), the jet is well posed (conditioning at least params.misfit_jet_conditioning) and
+/// the smooth models score below params.misfit_jet_ratio times the result's score there (a
+/// smooth class is re-decided at that normal). Uses the base neighbourhoods: call it after the
+/// retries restored them.
+void fall_back_on_misfit(SearchState& s, const Eigen::Vector3d& d, std::size_t k, std::size_t shape_k,
+                         PointResult& result);
 
 /// point_search.cpp: one search at the current neighbourhood sizes (initial pairs, optimisation,
 /// features); false when no pair was valid.

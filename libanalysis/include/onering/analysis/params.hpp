@@ -169,6 +169,14 @@ struct AnalysisParams {
   AdaptiveK adaptive_k = AdaptiveK::Auto;  ///< docs/decisions.md, "Adaptive neighbourhoods"
   int sphere_directions = 12;  ///< extra starting normals when every smooth model is a boundary
   double retry_score = 0.1;    ///< best score above this (or a boundary) retries with other k
+  /// A smooth or boundary result whose score is still above retry_score after the retries takes the
+  /// normal of a jet over d and Q where the search closed a half disk by tilting its projection
+  /// and the smooth models score below this fraction of its score at the jet's normal
+  /// (docs/decisions.md, "Misfits the retries leave"). Not in the paper; 0 turns it off.
+  double misfit_jet_ratio = 0.5;
+  /// ... and the jet is well posed: the smallest eigenvalue of its normal equations with unit
+  /// diagonal is at least this (two contour slices make it singular).
+  double misfit_jet_conditioning = 0.007;
   int k_min = 6;
   int k_max = 50;
   double k_step = 0.25;        ///< k changes by this fraction of the current k per retry
