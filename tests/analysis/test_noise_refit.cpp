@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -143,6 +144,52 @@ TEST(NoiseRefit, FlatRegionsTakeTheLargerSize) {
   one.threads = 1;
   const PointAnalysis serial = analyze(ps, AnalysisParams{}, one);
   for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(serial.normals[i], up.normals[i]) << i;
+}
+
+// Step 3 takes the larger size where a region's normals change between the two sizes by no more
+// than the noise explains. On a plane under noise twice the spacing most regions do (all but
+// those near the border, whose larger neighbourhoods are one-sided; the ratio of the two fits'
+// residuals, the test until stop 25, refused every region of a plane at the referee's 0.6%
+// noise). On a wavy noisy sheet, whose third derivatives bias the larger jet's slope, taking the
+// larger size everywhere costs a third more error, and the test keeps nearly every region at the
+// cloud's size.
+TEST(NoiseRefit, TheLargerSizeIsTakenWhereTheNormalsMoveNoMoreThanTheNoise) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 0.014);  // spacing about 0.007
+  PointSet plane, wave;
+  constexpr double kAmplitude = 0.02, kWavelength = 0.12;
+  const auto wave_height = [&](double x) { return kAmplitude * std::sin(2 * std::numbers::pi * x / kWavelength); };
+  for (int i = 0; i < 20000; ++i) {
+    const double x = u(rng), y = u(rng);
+    plane.positions.emplace_back(x, y, g(rng));
+    wave.positions.emplace_back(x, y, wave_height(x) + g(rng) * 0.4);
+  }
+  AnalysisParams stay, everywhere;
+  stay.noise_up_steps = 0;
+  everywhere.noise_up_bias = 1e-3;  // the test's limit 1 + 1e6: every region goes up
+  const auto flat_truth = [](std::size_t) -> Eigen::Vector3d { return Eigen::Vector3d::UnitZ(); };
+  const auto wave_truth = [&](std::size_t i) -> Eigen::Vector3d {
+    const double x = wave.positions[i].x();
+    const double slope = kAmplitude * 2 * std::numbers::pi / kWavelength * std::cos(2 * std::numbers::pi * x / kWavelength);
+    return Eigen::Vector3d(-slope, 0, 1).normalized();
+  };
+
+  AnalysisReport plane_report;
+  const double plane_up = rms_error_deg(analyze(plane, AnalysisParams{}, {}, &plane_report), flat_truth);
+  const double plane_stay = rms_error_deg(analyze(plane, stay), flat_truth);
+  ASSERT_GT(plane_report.noise_refitted, plane.size() * 9 / 10);
+  EXPECT_GT(plane_report.noise_went_up, plane_report.noise_refitted / 2);
+  EXPECT_LT(plane_up, 0.9 * plane_stay) << "larger " << plane_up << " deg, cloud size " << plane_stay << " deg";
+
+  AnalysisReport wave_report, everywhere_report;
+  const double wave_test = rms_error_deg(analyze(wave, AnalysisParams{}, {}, &wave_report), wave_truth);
+  const double wave_stay = rms_error_deg(analyze(wave, stay), wave_truth);
+  const double wave_all = rms_error_deg(analyze(wave, everywhere, {}, &everywhere_report), wave_truth);
+  ASSERT_GT(wave_report.noise_refitted, wave.size() * 9 / 10);
+  ASSERT_GT(wave_all, 1.2 * wave_stay) << "the wave must make the larger size pay in bias";
+  EXPECT_LT(wave_report.noise_went_up, everywhere_report.noise_went_up / 10);
+  EXPECT_LT(wave_test, wave_stay + 0.05) << "went up " << wave_report.noise_went_up;
 }
 
 TEST(NoiseRefit, StrongerNoiseTakesALargerSize) {

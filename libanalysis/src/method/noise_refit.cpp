@@ -252,6 +252,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   const bool weighted = p.noise_fit_weighted;
   std::vector<double> ratio(samples * L, std::numeric_limits<double>::quiet_NaN()), residual(samples * L, 0.0),
       refit_residual(samples * L, 0.0);
+  std::vector<Eigen::Vector3d> refit_normal(samples * L, Eigen::Vector3d::Zero());
   parallel_for(samples, part_of(control, 0.0, 0.4), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s * members.size() / samples];
@@ -266,6 +267,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
         const JetFit fw = weighted ? fit_jet(nb, true) : f;
         ratio[s * L + l] = f.residual / radius, residual[s * L + l] = f.residual;
         refit_residual[s * L + l] = fw.ok ? fw.residual : f.residual;
+        refit_normal[s * L + l] = fw.ok ? fw.normal : f.normal;
       }
     }
   });
@@ -327,25 +329,29 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
 
   // 2. The refit, keeping each normal's side. Where the cloud's size passes the bias test, the
   // point also fits the size noise_up_steps further up, for step 3, but only when the samples'
-  // median ratio of the two is within step 3's limit (see there): where it is not, no region but
-  // a few noisy ones would pass, and at high noise the larger fits (up to twice the cloud's size)
-  // would cost 1.5x the whole analysis.
+  // median change of the normal between the two sizes passes step 3's test (see there): where
+  // it does not, fewer than half the regions would, and the larger fits cost 1.4x the whole
+  // analysis at 0.6% noise.
   const std::size_t up = chosen + static_cast<std::size_t>(std::max(p.noise_up_steps, 0));
-  double rho_max = 0;
   bool try_up = p.noise_up_steps > 0 && up < L;
+  double change_scale = 0;  // the normal's squared change expected from the noise alone (step 3)
+  const double change_max = 1 + 1 / (p.noise_up_bias * p.noise_up_bias);
   if (try_up) {
     const double F = static_cast<double>(ladder[up]) / static_cast<double>(ladder[chosen]);
-    const double k_eff = efficiency * static_cast<double>(ladder[chosen]);
-    rho_max = std::sqrt(1 + 4 * F * (1 - 1 / (F * F)) / (p.noise_up_bias * p.noise_up_bias * k_eff));
-    // Samples whose fit at the cloud's size is exact carry no ratio.
-    const double sample_rho = median_over(
-        [&](std::size_t x) { return std::isfinite(ratio[x * L + up]) && refit_residual[x * L + chosen] > 0; },
-        [&](std::size_t x) { return refit_residual[x * L + up] / refit_residual[x * L + chosen]; });
-    try_up = sample_rho <= rho_max;  // false for NaN (no sample)
+    const double e_c =
+        2 * sigma / (med_radius[chosen] * std::sqrt(efficiency * static_cast<double>(ladder[chosen])));
+    change_scale = 2 * e_c * e_c * (1 - 1 / (F * F));
+    // |n_up - n| for unit normals on the same side is 2 - 2 |n_up . n|.
+    const double sample_change = median_over(
+        [&](std::size_t x) { return std::isfinite(ratio[x * L + up]) && std::isfinite(ratio[x * L + chosen]); },
+        [&](std::size_t x) {
+          return (2 - 2 * std::abs(refit_normal[x * L + up].dot(refit_normal[x * L + chosen]))) / change_scale;
+        });
+    try_up = change_scale > 0 && sample_change <= change_max;  // false for NaN (no sample)
   }
   const auto k_gather = static_cast<std::size_t>(ladder[try_up ? up : chosen]);
   std::vector<std::uint8_t> refitted(members.size(), 0);
-  std::vector<float> rho(try_up ? members.size() : 0, std::numeric_limits<float>::infinity());
+  std::vector<float> change(try_up ? members.size() : 0, std::numeric_limits<float>::infinity());
   std::vector<Eigen::Vector3d> up_normal(try_up ? members.size() : 0);
   parallel_for(members.size(), part_of(control, 0.4, 1.0), [&](std::size_t s, int t) {
     Buffers& b = *buf[static_cast<std::size_t>(t)];
@@ -366,24 +372,27 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     if (!best.ok) return;
     normals[i] = on_side_of(best.normal, normals[i]);
     refitted[s] = 1;
-    if (try_up && at_chosen && best.residual > 0) {
+    if (try_up && at_chosen && change_scale > 0) {
       const std::size_t k = std::min(static_cast<std::size_t>(ladder[up]), found);
       const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
       if (f.ok) {
-        rho[s] = static_cast<float>(f.residual / best.residual);
         up_normal[s] = on_side_of(f.normal, normals[i]);
+        change[s] = static_cast<float>((up_normal[s] - normals[i]).squaredNorm() / change_scale);
       }
     }
   });
   // 3. Larger where it pays. The size rule asks only what the noise needs; on flat or gently
   // bent parts a larger jet averages more noise at no cost in bias. Going up by a factor F of
-  // points lowers the slope's noise error by about F (r grows as sqrt F); it pays while the
-  // slope bias it adds, noise_up_bias * b / r with b = sigma sqrt(rho^2 - 1) the height bias a
-  // residual ratio rho (larger / cloud size) shows, stays under sqrt(1 - 1/F^2) of the cloud
-  // size's noise error 2 sigma / (r sqrt(k_eff)): rho^2 <= 1 + 4 F (1 - 1/F^2) / (noise_up_bias^2
-  // k_eff). One point's ratio is far too noisy for that (docs/decisions.md, "Noise", "Tried"), so
-  // the test takes the median ratio over the point and its noise_up_region nearest; points that
-  // fell back to a smaller size count as infinite there (a crease nearby).
+  // points lowers the slope's noise error from e_c to about e_c / F (r grows as sqrt F, per
+  // slope component e_c = 2 sigma / (r sqrt(k_eff))); it pays while noise_up_bias times the slope
+  // bias b it adds stays under what it saves, |b|^2 < 2 e_c^2 (1 - 1/F^2) / noise_up_bias^2. The
+  // change of the normal between the two sizes shows b: for nested fits its expected square is
+  // 2 e_c^2 (1 - 1/F^2) + |b|^2, so the test is change^2 / (2 e_c^2 (1 - 1/F^2)) <= 1 + 1 /
+  // noise_up_bias^2. One point's change is as noisy as the thing it tests, so the test takes the
+  // median over the point and its noise_up_region nearest; points that fell back to a smaller
+  // size count as infinite there (a crease nearby). Until stop 25 the test used the ratio of
+  // the two fits' residuals, which also grows with terms that do not bias the slope and never
+  // passed at 0.6% noise, not even on a noisy plane (docs/decisions.md, "Noise", item 3).
   if (try_up) {
     constexpr auto kNone = std::numeric_limits<std::uint32_t>::max();
     std::vector<std::uint32_t> slot(m, kNone);
@@ -394,16 +403,16 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     }
     std::vector<std::uint8_t> take(members.size(), 0);
     parallel_for(members.size(), control, [&](std::size_t s, int t) {
-      if (!std::isfinite(rho[s])) return;
+      if (!std::isfinite(change[s])) return;
       Buffers& b = *buf[static_cast<std::size_t>(t)];
       const std::size_t found = index.neighbours_of(members[s], region, b.idx.data(), b.d2.data());
       std::size_t c = 0;
-      b.values[c++] = rho[s];
+      b.values[c++] = change[s];
       for (std::size_t j = 0; j < found; ++j)
-        if (slot[b.idx[j]] != kNone) b.values[c++] = rho[slot[b.idx[j]]];
+        if (slot[b.idx[j]] != kNone) b.values[c++] = change[slot[b.idx[j]]];
       const auto mid = static_cast<std::ptrdiff_t>(c / 2);
       std::nth_element(b.values.begin(), b.values.begin() + mid, b.values.begin() + static_cast<std::ptrdiff_t>(c));
-      take[s] = b.values[static_cast<std::size_t>(mid)] <= rho_max;
+      take[s] = b.values[static_cast<std::size_t>(mid)] <= change_max;
     });
     for (std::size_t s = 0; s < members.size(); ++s)
       if (take[s]) normals[members[s]] = up_normal[s], ++rep.went_up;

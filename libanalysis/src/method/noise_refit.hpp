@@ -80,8 +80,8 @@ std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<con
 /// empty): jet normals at one neighbourhood size chosen for the whole cloud from its noise
 /// amplitude (the smallest size of the ladder noise_fit_k_min..noise_fit_k_max whose expected
 /// normal error from the noise is at most noise_normal_error), smaller where that size's fit
-/// shows bias, larger (noise_up_steps further up the ladder) where the residuals of the region
-/// show no bias there, with the sign of the normal they replace. Deterministic for any thread
+/// shows bias, larger (noise_up_steps further up the ladder) where the normals of the region
+/// change between the two sizes by no more than the noise explains, with the sign of the normal they replace. Deterministic for any thread
 /// count.
 NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                      std::span<const float> gate_raw, std::span<const std::uint8_t> gated,

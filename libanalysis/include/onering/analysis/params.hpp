@@ -232,10 +232,11 @@ struct AnalysisParams {
   double noise_bias_factor = 1.5;
   /// Larger where it pays: a refitted point whose region shows no bias at the cloud's size takes
   /// the size this many ladder steps further up (0: never). The region (the point and its
-  /// noise_up_region nearest) goes up when the median ratio rho of the residuals (larger / cloud
-  /// size) satisfies rho^2 <= 1 + 4 F (1 - 1/F^2) / (noise_up_bias^2 k_eff), F the ratio of the
-  /// sizes and k_eff the cloud size's effective points: the slope bias the larger jet adds,
-  /// noise_up_bias * (height bias) / radius, stays under the noise error it removes.
+  /// noise_up_region nearest) goes up when the median of the squared change of the normal between
+  /// the two sizes, over its expected value from the noise alone, 2 e_c^2 (1 - 1/F^2), is at most
+  /// 1 + 1 / noise_up_bias^2 (F the ratio of the sizes, e_c the cloud size's slope error per
+  /// component): noise_up_bias times the slope bias the larger jet adds stays under the noise
+  /// error it removes.
   int noise_up_steps = 4;
   double noise_up_bias = 1.5;
   int noise_up_region = 100;
