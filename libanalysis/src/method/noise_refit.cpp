@@ -341,7 +341,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     const double e_c =
         2 * sigma / (med_radius[chosen] * std::sqrt(efficiency * static_cast<double>(ladder[chosen])));
     change_scale = 2 * e_c * e_c * (1 - 1 / (F * F));
-    // |n_up - n| for unit normals on the same side is 2 - 2 |n_up . n|.
+    // |n_up - n|^2 for unit normals on the same side is 2 - 2 |n_up . n|.
     const double sample_change = median_over(
         [&](std::size_t x) { return std::isfinite(ratio[x * L + up]) && std::isfinite(ratio[x * L + chosen]); },
         [&](std::size_t x) {
