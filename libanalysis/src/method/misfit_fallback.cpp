@@ -50,7 +50,7 @@ void fall_back_on_misfit(SearchState& s, const Eigen::Vector3d& d, std::size_t k
   if (largest_gap_around_d(s.proj, s.ring_nb, s.jet_angles) > p.boundary_wedge_angle) return;
   const ShapeFit fit = fit_shape_models(s.shape_nb, jet.normal, p);
   if (!(fit.best_score() < p.misfit_jet_ratio * r.noise_score)) return;
-  r.normal = jet.normal.dot(r.normal) < 0 ? Eigen::Vector3d(-jet.normal) : jet.normal;
+  r.normal = on_side_of(jet.normal, r.normal);
   if (!is_smooth(r.shape)) return;  // a boundary stays one: its score is the flat model's
   r.shape = static_cast<ShapeClass>(fit.best);
   r.noise_score = fit.best_score();

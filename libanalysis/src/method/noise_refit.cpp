@@ -45,12 +45,11 @@ std::size_t gather(const KnnIndex& index, std::span<const Eigen::Vector3d> point
   return found;
 }
 
-// A fitted normal on the side of the analysis normal `ref`.
+}  // namespace
+
 Eigen::Vector3d on_side_of(const Eigen::Vector3d& x, const Eigen::Vector3d& ref) {
   return x.dot(ref) < 0 ? Eigen::Vector3d(-x) : x;
 }
-
-}  // namespace
 
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning) {
   JetFit out;
@@ -372,7 +371,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     if (!best.ok) return;
     normals[i] = on_side_of(best.normal, normals[i]);
     refitted[s] = 1;
-    if (try_up && at_chosen && change_scale > 0) {
+    if (try_up && at_chosen) {
       const std::size_t k = std::min(static_cast<std::size_t>(ladder[up]), found);
       const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
       if (f.ok) {

@@ -37,6 +37,9 @@ struct JetFit {
 /// point, R just beyond the farthest point (frame and fit both weighted).
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false, bool conditioning = false);
 
+/// A fitted normal `x` on the side of the analysis normal `ref` (a refit keeps the normal's sign).
+Eigen::Vector3d on_side_of(const Eigen::Vector3d& x, const Eigen::Vector3d& ref);
+
 /// The gate statistic of one point: the jet residual over the point and its `gate_k` nearest
 /// neighbours, divided by the point spacing (the mean distance to the 6 nearest). About 0.01 on
 /// clean samples of smooth or sharp surfaces, 0.2 and above once the noise is a fifth of the
@@ -81,8 +84,8 @@ std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<con
 /// amplitude (the smallest size of the ladder noise_fit_k_min..noise_fit_k_max whose expected
 /// normal error from the noise is at most noise_normal_error), smaller where that size's fit
 /// shows bias, larger (noise_up_steps further up the ladder) where the normals of the region
-/// change between the two sizes by no more than the noise explains, with the sign of the normal they replace. Deterministic for any thread
-/// count.
+/// change between the two sizes by no more than the noise explains, with the sign of the normal
+/// they replace. Deterministic for any thread count.
 NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                      std::span<const float> gate_raw, std::span<const std::uint8_t> gated,
                                      std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
