@@ -86,7 +86,7 @@ ModelOutcome smooth_outcome(SearchState& s, const Candidate* chosen, Eigen::Vect
       face = &f;
   if (face) {
     const Eigen::Vector3d fn = face->reported_normal();
-    n = fn.dot(n) < 0 ? Eigen::Vector3d(-fn) : fn;
+    n = on_side_of(fn, n);
     out.one_sided = false;
   }
   return out;

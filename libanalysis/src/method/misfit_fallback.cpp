@@ -12,6 +12,8 @@
 
 #include "noise_refit.hpp"
 
+#include "onering/analysis/local_frame.hpp"
+
 #include <algorithm>
 #include <numbers>
 #include <vector>

@@ -2,6 +2,7 @@
 
 #include "noise_refit.hpp"
 
+#include "onering/analysis/local_frame.hpp"
 #include "onering/analysis/shape_models.hpp"
 #include "onering/core/parallel_for.hpp"
 
@@ -46,10 +47,6 @@ std::size_t gather(const KnnIndex& index, std::span<const Eigen::Vector3d> point
 }
 
 }  // namespace
-
-Eigen::Vector3d on_side_of(const Eigen::Vector3d& x, const Eigen::Vector3d& ref) {
-  return x.dot(ref) < 0 ? Eigen::Vector3d(-x) : x;
-}
 
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning) {
   JetFit out;

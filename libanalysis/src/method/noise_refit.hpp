@@ -37,9 +37,6 @@ struct JetFit {
 /// point, R just beyond the farthest point (frame and fit both weighted).
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false, bool conditioning = false);
 
-/// A fitted normal `x` on the side of the analysis normal `ref` (a refit keeps the normal's sign).
-Eigen::Vector3d on_side_of(const Eigen::Vector3d& x, const Eigen::Vector3d& ref);
-
 /// The gate statistic of one point: the jet residual over the point and its `gate_k` nearest
 /// neighbours, divided by the point spacing (the mean distance to the 6 nearest). About 0.01 on
 /// clean samples of smooth or sharp surfaces, 0.2 and above once the noise is a fifth of the

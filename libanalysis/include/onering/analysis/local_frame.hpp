@@ -33,5 +33,9 @@ bool needs_canonical_flip(const Eigen::Vector3d& n);
 inline Eigen::Vector3d canonical_sign(const Eigen::Vector3d& n) {
   return needs_canonical_flip(n) ? Eigen::Vector3d(-n) : n;
 }
+/// `x` or `-x`, whichever lies on the side of `ref`: a normal that replaces another keeps its sign.
+inline Eigen::Vector3d on_side_of(const Eigen::Vector3d& x, const Eigen::Vector3d& ref) {
+  return x.dot(ref) < 0 ? Eigen::Vector3d(-x) : x;
+}
 
 }  // namespace onering
