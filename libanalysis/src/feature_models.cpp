@@ -29,6 +29,10 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   fit.kind = planes == 2 ? ShapeClass::Edge : ShapeClass::Corner;
   const double la = q.mean_distance;
   const double near = params.near_plane_fraction * la;  // eq. 8
+  // Three points fit a plane exactly, so a face of d and two or three more scores 0 in eq. 10
+  // whatever the surface does there: a row of samples through d, a contour slice, two noisy
+  // samples (edge_face_min_points, corner_face_min_points).
+  const int min_points = planes == 2 ? params.edge_face_min_points : params.corner_face_min_points;
   std::array<Eigen::Vector3d, 3> n{};
   std::array<double, 3> off{};
   for (std::size_t p = 0; p < planes; ++p) n[p] = seeds[p];
@@ -71,7 +75,7 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
       }
     }
     for (std::size_t p = 0; p < planes; ++p) {
-      if (count[p] < 2) return FeatureFit{};  // a plane needs d and two more points
+      if (count[p] < min_points) return FeatureFit{};
       const Eigen::Vector3d c = sum[p] / sw[p];
       const Eigen::Matrix3d cov = s[p] / sw[p] - c * c.transpose();
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);

@@ -31,6 +31,8 @@ void AnalysisParams::validate() const {
   require(weight_top >= 1, "weight_top", ">= 1");
   require(near_plane_fraction > 0, "near_plane_fraction", "> 0");
   require(feature_own_spread >= 0, "feature_own_spread", ">= 0");
+  require(edge_face_min_points >= 2, "edge_face_min_points", ">= 2");
+  require(corner_face_min_points >= 2, "corner_face_min_points", ">= 2");
   require(feature_noise_floor >= 0, "feature_noise_floor", ">= 0");
   require(feature_trend_ratio >= 0, "feature_trend_ratio", ">= 0");
   require(feature_noise_rms_ratio >= 1, "feature_noise_rms_ratio", ">= 1");
@@ -272,6 +274,10 @@ const std::vector<Field>& fields() {
       real_field("feature_own_spread", "6",
                  "a plane's own points are farther than this * RMS scatter from every other plane",
                  &AnalysisParams::feature_own_spread),
+      int_field("edge_face_min_points", "6", "each plane of an edge holds at least this many points of Q besides d",
+                &AnalysisParams::edge_face_min_points),
+      int_field("corner_face_min_points", "6", "each plane of a corner holds at least this many points of Q besides d",
+                &AnalysisParams::corner_face_min_points),
       real_field("feature_noise_floor", "6",
                  "a model's dense ring need not split where its planes' RMS residual is above this * l_a ...",
                  &AnalysisParams::feature_noise_floor),

@@ -482,8 +482,11 @@ TEST(FeatureModels, ANoisyCornerWithASmallFaceIsNoise) {
   ASSERT_TRUE(l.fitted());
   EXPECT_TRUE(std::isinf(residual_trend_ratio(loud, l, p)));
   EXPECT_FALSE(l.noisy);
-  // Three points fit a plane exactly: no RMS, no test, a misfit as before.
+  // Three points fit a plane exactly: such a face is no face (corner_face_min_points) ...
   const Neighbourhood three = corner(3, 0.01);
+  EXPECT_FALSE(fit_feature(three, seeds, p).fitted());
+  // ... and where it is let in, it has no RMS and no trend test: a misfit.
+  p.corner_face_min_points = 3;
   const FeatureFit g = fit_feature(three, seeds, p);
   ASSERT_TRUE(g.fitted());
   EXPECT_EQ(g.plane_count, 3);

@@ -148,6 +148,15 @@ struct AnalysisParams {
   /// A point is a feature plane's own only if every other plane is farther than this many times
   /// that plane's RMS scatter (and the eq. 8 distance). Not in the paper (docs/decisions.md).
   double feature_own_spread = 3.0;
+  /// Each plane of an edge (a corner) holds at least this many points of Q besides d, its shared
+  /// points included. Three points fit a plane exactly: a face of d and two or three more scores 0
+  /// in eq. 10 whatever lies there, and under noise such faces (a row of samples through d, the
+  /// samples of one contour slice) made false corners at boundary edges and false edges on smooth
+  /// patches. A corner's faces hold fewer points than an edge's (a third of Q, not a half): 5 for
+  /// corners cost true corners. Not in the paper, which says nothing of a minimum; decided by
+  /// measurement (docs/decisions.md, "Points per face").
+  int edge_face_min_points = 5;
+  int corner_face_min_points = 4;
   /// A model whose dense ring does not split into its planes' wedge groups is still tried, with
   /// the split asked of every ring it optimises, where the residual of its planes is noise: above
   /// feature_noise_floor * l_a (RMS) and without a trend: the F statistic of a quadratic trend
