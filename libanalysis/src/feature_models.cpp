@@ -29,9 +29,9 @@ FeatureFit fit_feature(const Neighbourhood& q, std::span<const Eigen::Vector3d> 
   fit.kind = planes == 2 ? ShapeClass::Edge : ShapeClass::Corner;
   const double la = q.mean_distance;
   const double near = params.near_plane_fraction * la;  // eq. 8
-  // Three points fit a plane exactly, so a face of d and two or three more scores 0 in eq. 10
-  // whatever the surface does there: a row of samples through d, a contour slice, two noisy
-  // samples (edge_face_min_points, corner_face_min_points).
+  // Three points fit a plane exactly, so a face of d and two more scores 0 in eq. 10 whatever the
+  // surface does there, and one of d and three has a single degree of freedom to show it: a row
+  // of samples through d, a contour slice (edge_face_min_points, corner_face_min_points).
   const int min_points = planes == 2 ? params.edge_face_min_points : params.corner_face_min_points;
   std::array<Eigen::Vector3d, 3> n{};
   std::array<double, 3> off{};

@@ -149,8 +149,8 @@ struct AnalysisParams {
   /// that plane's RMS scatter (and the eq. 8 distance). Not in the paper (docs/decisions.md).
   double feature_own_spread = 3.0;
   /// Each plane of an edge (a corner) holds at least this many points of Q besides d, its shared
-  /// points included. Three points fit a plane exactly: a face of d and two or three more scores 0
-  /// in eq. 10 whatever lies there, and under noise such faces (a row of samples through d, the
+  /// points included. Three points fit a plane exactly: a face of d and two more scores 0 in eq. 10
+  /// whatever lies there (d and three leave one degree of freedom), and under noise such faces (a row of samples through d, the
   /// samples of one contour slice) made false corners at boundary edges and false edges on smooth
   /// patches. A corner's faces hold fewer points than an edge's (a third of Q, not a half): 5 for
   /// corners cost true corners. Not in the paper, which says nothing of a minimum; decided by
