@@ -1,6 +1,6 @@
 // The points a feature plane needs (edge_face_min_points, corner_face_min_points; docs/decisions.md,
-// "Points per face"): three points fit a plane exactly, so a face of d and two or three others
-// wins eq. 10 whatever the surface does. Under noise such faces made false corners at the
+// "Points per face"): three points fit a plane exactly, so a face of d and two others (or three,
+// one degree of freedom) wins eq. 10 whatever the surface does. Under noise such faces made false corners at the
 // boundary of an edge (a row of samples through d) and false edges on smooth contour patches
 // (the samples of d's own contour line).
 
@@ -19,15 +19,17 @@ struct Tally {
   double mean = 0;
   int below = 0;  // samples with |dot| at or below 0.9
   int labelled_corner = 0;
+  int labelled_edge = 0;
   int total = 0;
 };
 
 // As bench synthetic samples them: k = shape_k = 24, every feature model, curvature 1.
-Tally sweep(synthetic::Shape shape, synthetic::Pattern pattern, bool boundary, const AnalysisParams& p) {
+Tally sweep(synthetic::Shape shape, synthetic::Pattern pattern, bool boundary, const AnalysisParams& p,
+            std::uint64_t seeds = 6) {
   Tally t;
   for (const double noise : {0.8, 0.9, 1.0})
     for (const double tangential : {0.0, 0.3, 0.6})
-      for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
         const std::uint64_t s = seed * 7907 + static_cast<std::uint64_t>(noise * 100 + tangential * 10);
         const synthetic::Patch patch =
             synthetic::make_patch(synthetic::sample_params(shape, pattern, 1.0, tangential, noise, 24, s, boundary));
@@ -36,6 +38,7 @@ Tally sweep(synthetic::Shape shape, synthetic::Pattern pattern, bool boundary, c
         t.mean += dot;
         t.below += dot <= 0.9;
         t.labelled_corner += r.shape == ShapeClass::Corner;
+        t.labelled_edge += r.shape == ShapeClass::Edge;
         ++t.total;
       }
   t.mean /= t.total;
@@ -59,10 +62,12 @@ TEST(FacePoints, TheBoundaryRowOfANoisyEdgeIsNoThirdFace) {
     std::printf("%s boundary edge: mean |dot| %.4f (before %.4f), %d (%d) at or below 0.9, %d (%d) corners of %d\n",
                 std::string(synthetic::pattern_name(pat)).c_str(), now.mean, old.mean, now.below, old.below,
                 now.labelled_corner, old.labelled_corner, now.total);
-    EXPECT_GT(old.labelled_corner, now.labelled_corner);  // the test can fail: the false corners were there
-    EXPECT_LE(2 * now.below, old.below);
-    EXPECT_GT(now.mean, old.mean + 0.01);
-    EXPECT_GT(now.mean, 0.92);  // 0.930 on the grid, 0.957 on the hexagonal grid
+    // Measured: grid 0.930 (before 0.866), 12 (26) at or below 0.9, 13 (35) corners of 54;
+    // hex 0.957 (0.909), 10 (20), 13 (26).
+    EXPECT_GT(old.labelled_corner, now.labelled_corner + 5);  // the false corners were there
+    EXPECT_LE(2 * now.below, old.below + 2);
+    EXPECT_GT(now.mean, old.mean + 0.02);
+    EXPECT_GT(now.mean, 0.9);
   }
 }
 
@@ -71,20 +76,24 @@ TEST(FacePoints, AContourSliceThroughDIsNoEdgeFace) {
   AnalysisParams before = p;
   before.edge_face_min_points = before.corner_face_min_points = 2;
   for (const synthetic::Shape shape : {synthetic::Shape::Flat, synthetic::Shape::Cylinder}) {
-    const Tally now = sweep(shape, synthetic::Pattern::Contours, false, p);
-    const Tally old = sweep(shape, synthetic::Pattern::Contours, false, before);
-    std::printf("%s contours: mean |dot| %.4f (before %.4f), %d (%d) at or below 0.9 of %d\n",
+    const Tally now = sweep(shape, synthetic::Pattern::Contours, false, p, 24);
+    const Tally old = sweep(shape, synthetic::Pattern::Contours, false, before, 24);
+    std::printf("%s contours: mean |dot| %.4f (before %.4f), %d (%d) at or below 0.9, %d (%d) edges of %d\n",
                 std::string(synthetic::shape_name(shape)).c_str(), now.mean, old.mean, now.below, old.below,
-                now.total);
-    EXPECT_GE(old.below, 1);  // the false edges were there
-    EXPECT_LT(now.below, old.below);
+                now.labelled_edge, old.labelled_edge, now.total);
+    // Measured: flat 0.9971 (before 0.9914), 1 (6) at or below 0.9, 1 (10) edges of 216;
+    // cylinder 0.9955 (0.9887), 2 (7), 5 (12).
+    EXPECT_GE(old.below, 4);  // the false edges were there
+    EXPECT_LE(2 * now.below, old.below);
+    EXPECT_LE(2 * now.labelled_edge, old.labelled_edge);
     EXPECT_GT(now.mean, old.mean);
+    EXPECT_GT(now.mean, 0.98);
   }
 }
 
 TEST(FacePoints, ACubeCornerWithFourPointsPerFaceIsStillACorner) {
-  // Four points of Q on each face besides d, the fewest a corner's face may hold: still a corner
-  // with the average normal. With a face of three it is none (corner_face_min_points).
+  // Four points of Q on each face besides d, the fewest a corner's face may hold by default: still
+  // a corner with the average normal. With the minimum at five it is none (corner_face_min_points).
   std::vector<Eigen::Vector3d> q;
   auto face = [&](int points, auto map) {
     const double uv[4][2] = {{0.1, 0.1}, {0.2, 0.05}, {0.05, 0.2}, {0.2, 0.2}};

@@ -482,10 +482,10 @@ TEST(FeatureModels, ANoisyCornerWithASmallFaceIsNoise) {
   ASSERT_TRUE(l.fitted());
   EXPECT_TRUE(std::isinf(residual_trend_ratio(loud, l, p)));
   EXPECT_FALSE(l.noisy);
-  // Three points fit a plane exactly: such a face is no face (corner_face_min_points) ...
+  // A face of d and three points has one degree of freedom: no face (corner_face_min_points) ...
   const Neighbourhood three = corner(3, 0.01);
   EXPECT_FALSE(fit_feature(three, seeds, p).fitted());
-  // ... and where it is let in, it has no RMS and no trend test: a misfit.
+  // ... and where it is let in, too few points for an RMS or the trend test: a misfit.
   p.corner_face_min_points = 3;
   const FeatureFit g = fit_feature(three, seeds, p);
   ASSERT_TRUE(g.fitted());

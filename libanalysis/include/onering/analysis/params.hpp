@@ -152,10 +152,12 @@ struct AnalysisParams {
   /// points included. Three points fit a plane exactly: a face of d and two more scores 0 in eq. 10
   /// whatever lies there (d and three leave one degree of freedom), and under noise such faces (a row of samples through d, the
   /// samples of one contour slice) made false corners at boundary edges and false edges on smooth
-  /// patches. A corner's faces hold fewer points than an edge's (a third of Q, not a half): 5 for
-  /// corners cost true corners. Not in the paper, which says nothing of a minimum; decided by
+  /// patches. Checked in every assign-and-fit round. Counts, not shares of Q: below shape_k of
+  /// about 12 no corner can fit. Not in the paper, which says nothing of a minimum; decided by
   /// measurement (docs/decisions.md, "Points per face").
   int edge_face_min_points = 5;
+  /// The same for each plane of a corner. A corner's faces hold fewer points than an edge's (a
+  /// third of Q, not a half): 5 cost true corners (claim (h) 92% -> 89%).
   int corner_face_min_points = 4;
   /// A model whose dense ring does not split into its planes' wedge groups is still tried, with
   /// the split asked of every ring it optimises, where the residual of its planes is noise: above
