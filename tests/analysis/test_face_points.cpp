@@ -6,6 +6,7 @@
 
 #include "onering/analysis/analyze.hpp"
 #include "onering/evaluation/synthetic.hpp"
+#include "onering/evaluation/synthetic_sweep.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +24,8 @@ struct Tally {
   int total = 0;
 };
 
-// As bench synthetic samples them: k = shape_k = 24, every feature model, curvature 1.
+// As bench synthetic samples them (curvature 1; its analysis parameters: k = shape_k = 24, every
+// feature model).
 Tally sweep(synthetic::Shape shape, synthetic::Pattern pattern, bool boundary, const AnalysisParams& p,
             std::uint64_t seeds = 6) {
   Tally t;
@@ -45,15 +47,8 @@ Tally sweep(synthetic::Shape shape, synthetic::Pattern pattern, bool boundary, c
   return t;
 }
 
-AnalysisParams sweep_params() {
-  AnalysisParams p;
-  p.k = p.shape_k = 24;
-  p.features = Features::All;
-  return p;
-}
-
 TEST(FacePoints, TheBoundaryRowOfANoisyEdgeIsNoThirdFace) {
-  const AnalysisParams p = sweep_params();
+  const AnalysisParams p = evaluation::sweep_analysis_params();
   AnalysisParams before = p;  // the limit until stop 26: d and two more points
   before.edge_face_min_points = before.corner_face_min_points = 2;
   for (const synthetic::Pattern pat : {synthetic::Pattern::Grid, synthetic::Pattern::Hexagonal}) {
@@ -72,7 +67,7 @@ TEST(FacePoints, TheBoundaryRowOfANoisyEdgeIsNoThirdFace) {
 }
 
 TEST(FacePoints, AContourSliceThroughDIsNoEdgeFace) {
-  const AnalysisParams p = sweep_params();
+  const AnalysisParams p = evaluation::sweep_analysis_params();
   AnalysisParams before = p;
   before.edge_face_min_points = before.corner_face_min_points = 2;
   for (const synthetic::Shape shape : {synthetic::Shape::Flat, synthetic::Shape::Cylinder}) {
