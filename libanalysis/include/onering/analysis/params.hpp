@@ -148,13 +148,13 @@ struct AnalysisParams {
   /// A point is a feature plane's own only if every other plane is farther than this many times
   /// that plane's RMS scatter (and the eq. 8 distance). Not in the paper (docs/decisions.md).
   double feature_own_spread = 3.0;
-  /// Each plane of an edge (a corner) holds at least this many points of Q besides d, its shared
-  /// points included. Three points fit a plane exactly: a face of d and two more scores 0 in eq. 10
-  /// whatever lies there (d and three leave one degree of freedom), and under noise such faces (a row of samples through d, the
-  /// samples of one contour slice) made false corners at boundary edges and false edges on smooth
-  /// patches. Checked in every assign-and-fit round. Counts, not shares of Q: below shape_k of
-  /// about 12 no corner can fit. Not in the paper, which says nothing of a minimum; decided by
-  /// measurement (docs/decisions.md, "Points per face").
+  /// Each plane of an edge holds at least this many points of Q besides d, its shared points
+  /// included. Three points fit a plane exactly: a face of d and two more scores 0 in eq. 10
+  /// whatever lies there (d and three leave one degree of freedom), and under noise such faces
+  /// (a row of samples through d, the samples of one contour slice) made false corners at
+  /// boundary edges and false edges on smooth patches. Checked in every assign-and-fit round.
+  /// Counts, not shares of Q: below shape_k of about 12 no corner can fit. Not in the paper,
+  /// which says nothing of a minimum; decided by measurement (docs/decisions.md, "Points per face").
   int edge_face_min_points = 5;
   /// The same for each plane of a corner. A corner's faces hold fewer points than an edge's (a
   /// third of Q, not a half): 5 cost true corners (claim (h) 92% -> 89%).
