@@ -33,6 +33,7 @@ add_executable(onering_tests
   evaluation/test_normal_metrics.cpp
   evaluation/test_bench_claims.cpp
   evaluation/test_surface_distance.cpp
+  evaluation/test_orientation_metrics.cpp
 )
 target_link_libraries(onering_tests PRIVATE onering_test_support onering::evaluation GTest::gtest_main
                       OpenMP::OpenMP_CXX onering_warnings)

@@ -76,6 +76,7 @@ Truth make_truth(const ReferenceSurface& m) {
 struct Scores {
   bool ok = false;  // there is a mesh to score
   std::size_t vertices = 0, faces = 0, against_truth = 0;
+  std::size_t against_inside = 0;  // of against_truth: over a part of the truth inside its solid
   SoupTopology topo;
   long euler = 0;
   evaluation::TwoWayDistance d;
@@ -87,7 +88,7 @@ struct Scores {
 };
 
 Scores score(const TriangleSoup& out, const Truth& t, const evaluation::TriangleDistance& truth_distance,
-             std::size_t samples, std::uint64_t seed) {
+             const evaluation::InsideSolid& inside, std::size_t samples, std::uint64_t seed) {
   Scores s;
   s.ok = !out.faces.empty();
   if (!s.ok) return s;
@@ -100,8 +101,11 @@ Scores score(const TriangleSoup& out, const Truth& t, const evaluation::Triangle
       edges.insert(std::minmax(f[static_cast<std::size_t>(k)], f[static_cast<std::size_t>((k + 1) % 3)]));
     const Eigen::Vector3d a = out.positions[f[0]], b = out.positions[f[1]], c = out.positions[f[2]];
     std::size_t face = 0;
-    (void)truth_distance.closest((a + b + c) / 3, &face);
-    s.against_truth += (b - a).cross(c - a).dot(t.normals[face]) < 0;
+    const Eigen::Vector3d on_truth = truth_distance.closest((a + b + c) / 3, &face);
+    if ((b - a).cross(c - a).dot(t.normals[face]) < 0) {
+      ++s.against_truth;
+      s.against_inside += inside(on_truth, face);
+    }
   }
   s.euler = static_cast<long>(s.vertices) - static_cast<long>(edges.size()) + static_cast<long>(s.faces);
   s.d = evaluation::two_way_distance(out, t.soup, samples, seed);
@@ -122,7 +126,7 @@ struct Run {
 };
 
 Run run_size(const ReferenceSurface& mesh, const Truth& truth, const evaluation::TriangleDistance& td,
-             const BenchReconstructOptions& o, std::size_t n, bool open3d, const std::filesystem::path& mesh_out) {
+             const evaluation::InsideSolid& inside, const BenchReconstructOptions& o, std::size_t n, bool open3d, const std::filesystem::path& mesh_out) {
   evaluation::MeshCaseParams cp;
   cp.n = n;
   cp.seed = o.seed;
@@ -150,7 +154,7 @@ Run run_size(const ReferenceSurface& mesh, const Truth& truth, const evaluation:
     const SphericalEmbedding s = spherical_embedding(c.points, a, {}, rc);
     r.report = s.report;
     const TriangleSoup soup = soup_from_mesh(s.mesh);
-    r.ours = score(soup, truth, td, o.samples, o.seed + 2);
+    r.ours = score(soup, truth, td, inside, o.samples, o.seed + 2);
     if (!mesh_out.empty()) io::write_mesh(mesh_out, s.mesh, true);
   } catch (const InputError& e) {
     r.refused = true;
@@ -168,7 +172,7 @@ Run run_size(const ReferenceSurface& mesh, const Truth& truth, const evaluation:
     if (code == 0 && secs && std::filesystem::exists(ply)) {
       r.o3d_ran = true;
       r.o3d_s = *secs;
-      r.o3d = score(io::read_mesh(ply), truth, td, o.samples, o.seed + 2);
+      r.o3d = score(io::read_mesh(ply), truth, td, inside, o.samples, o.seed + 2);
     }
     std::filesystem::remove(xyz);
   }
@@ -179,11 +183,12 @@ std::string pct(double fraction) { return fmt("%.4f%%", 100 * fraction); }
 
 void print_scores(const char* who, const Scores& s, std::size_t n) {
   std::printf("  %-16s chi %3ld, %zu boundary / %zu non-manifold edges, %zu non-manifold vertices; vertices %.2f%% of "
-              "the points; to truth mean %s max %s; from truth mean %s max %s; faces against the true normal %zu (%s)\n",
+              "the points; to truth mean %s max %s; from truth mean %s max %s; faces against the true normal %zu (%s; %zu "
+              "of them over parts of the truth inside its solid)\n",
               who, s.euler, s.topo.boundary_edges, s.topo.non_manifold_edges + s.topo.inconsistent_edges,
               s.topo.non_manifold_vertices, 100.0 * static_cast<double>(s.vertices) / static_cast<double>(n),
               pct(s.d.to_truth.mean).c_str(), pct(s.d.to_truth.max).c_str(), pct(s.d.from_truth.mean).c_str(),
-              pct(s.d.from_truth.max).c_str(), s.against_truth, pct(s.against_share()).c_str());
+              pct(s.d.from_truth.max).c_str(), s.against_truth, pct(s.against_share()).c_str(), s.against_inside);
 }
 
 void claims_for(const Run& r, const Truth& t, const std::string& name, std::vector<Claim>& claims) {
@@ -222,6 +227,7 @@ int run_bench_reconstruct(const BenchReconstructOptions& o) {
   make_output_dir(o.out);
   const Truth truth = make_truth(mesh);
   const evaluation::TriangleDistance td(truth.soup);
+  const evaluation::InsideSolid inside(mesh);  // truth.soup's faces are mesh's, in the same order
   const std::string name = o.mesh.stem().string();
   const bool open3d = !o.no_open3d && run_logged("/usr/bin/python3 -c 'import open3d'", o.out / "open3d-check.log") == 0;
   std::printf("onering bench reconstruct: %s (%s, chi %ld): %zu points scored, timing at", o.mesh.string().c_str(),
@@ -237,7 +243,7 @@ int run_bench_reconstruct(const BenchReconstructOptions& o) {
   std::vector<Run> runs;
   for (const std::size_t n : sizes) {
     const std::filesystem::path out_mesh = n == o.n ? o.out / fmt("%s_%zu.ply", name.c_str(), n) : std::filesystem::path();
-    runs.push_back(run_size(mesh, truth, td, o, n, open3d, out_mesh));
+    runs.push_back(run_size(mesh, truth, td, inside, o, n, open3d, out_mesh));
     const Run& r = runs.back();
     std::printf("\n%zu points: analysis %.2f s, orientation %.2f s, reconstruction %.2f s, total %.2f s\n", r.n,
                 r.analysis_s, r.orientation_s, r.report.seconds.total(), r.total_s());
@@ -256,14 +262,15 @@ int run_bench_reconstruct(const BenchReconstructOptions& o) {
   CsvFile q(o.out / "quality.csv",
             "mesh,method,n,noise,refused,vertices,vertex_share,faces,boundary_edges,non_manifold_edges,"
             "non_manifold_vertices,euler,to_truth_mean,to_truth_max,from_truth_mean,from_truth_max,faces_against_truth,"
-            "faces_against_share,seconds",
+            "faces_against_share,faces_against_over_inside_truth,seconds",
             "# distances as fractions of the bounding-box diagonal, on area samples of both surfaces\n");
   auto row = [&](const Run& r, const char* method, const Scores& s, bool refused, double secs) {
     q.row(name, method, r.n, o.noise, refused ? 1 : 0, s.vertices,
           fmt("%.6f", static_cast<double>(s.vertices) / static_cast<double>(r.n)), s.faces, s.topo.boundary_edges,
           s.topo.non_manifold_edges + s.topo.inconsistent_edges, s.topo.non_manifold_vertices, s.euler,
           fmt("%.8f", s.d.to_truth.mean), fmt("%.8f", s.d.to_truth.max), fmt("%.8f", s.d.from_truth.mean),
-          fmt("%.8f", s.d.from_truth.max), s.against_truth, fmt("%.6f", s.against_share()), fmt("%.3f", secs));
+          fmt("%.8f", s.d.from_truth.max), s.against_truth, fmt("%.6f", s.against_share()), s.against_inside,
+          fmt("%.3f", secs));
   };
   for (const Run& r : runs) {
     row(r, "spherical_embedding", r.ours, r.refused, r.total_s());

@@ -1,6 +1,7 @@
 # onering::core — what every library of the project uses: the point set, errors, run control and
-# the parallel loop, the seeded RNG, k-nearest neighbours, the mesh type, and file I/O for points
-# and meshes (docs/architecture.md says why kNN and I/O live here).
+# the parallel loop, the seeded RNG, k-nearest neighbours, the mesh type and the winding number of
+# triangles, and file I/O for points and meshes (docs/architecture.md says why kNN and I/O live
+# here).
 onering_add_library(onering_core core
   src/error.cpp
   src/point_set.cpp

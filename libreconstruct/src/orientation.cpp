@@ -15,6 +15,7 @@
 
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
+#include "onering/core/winding_number.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
 
 #include <Eigen/Geometry>
@@ -22,7 +23,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <optional>
 #include <queue>
 #include <utility>
@@ -55,16 +55,6 @@ double winding_vote(const OneRings& rings, std::uint32_t i, std::uint32_t j) {
   v += after_j == before_i ? 0.5 : after_j == after_i ? -0.5 : 0.0;
   v += before_j == after_i ? 0.5 : before_j == before_i ? -0.5 : 0.0;
   return v;
-}
-
-// Solid angle of triangle (a, b, c) seen from q, signed by its orientation (Van Oosterom &
-// Strackee 1983), divided by 4 pi: a closed surface oriented outward winds 1 around its inside.
-double winding(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d x = a - q, y = b - q, z = c - q;
-  const double lx = x.norm(), ly = y.norm(), lz = z.norm();
-  const double num = x.dot(y.cross(z));
-  const double den = lx * ly * lz + x.dot(y) * lz + x.dot(z) * ly + y.dot(z) * lx;
-  return std::atan2(num, den) / (2 * std::numbers::pi);
 }
 
 struct Triangle {
@@ -192,7 +182,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   // Winding number of a soup at q.
   auto winding_at = [&](const std::vector<Triangle>& soup, const Eigen::Vector3d& q) {
     double w = 0;
-    for (const Triangle& t : soup) w += winding(q, pos[t.a], pos[t.b], pos[t.c]);
+    for (const Triangle& t : soup) w += triangle_winding(q, pos[t.a], pos[t.b], pos[t.c]);
     return w;
   };
   std::vector<char> flip(comp.count, 0), ambiguous(comp.count, 0), large(comp.count, 0);

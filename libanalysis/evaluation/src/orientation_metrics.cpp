@@ -1,10 +1,12 @@
 #include "onering/evaluation/orientation_metrics.hpp"
 
 #include "onering/core/error.hpp"
+#include "onering/core/winding_number.hpp"
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cmath>
 
 namespace onering::evaluation {
 
@@ -12,6 +14,20 @@ double signed_volume(const ReferenceSurface& s) {
   double v = 0;
   for (const auto& f : s.faces) v += s.positions[f[0]].dot(s.positions[f[1]].cross(s.positions[f[2]]));
   return v / 6.0;
+}
+
+InsideSolid::InsideSolid(const ReferenceSurface& surface)
+    : surface_(surface),
+      // Along the outward normal, whichever way the faces wind.
+      offset_((signed_volume(surface) >= 0 ? 0.01 : -0.01) * surface.mean_edge_length()) {}
+
+bool InsideSolid::operator()(const Eigen::Vector3d& on_face, std::size_t face) const {
+  ONERING_ASSERT(face < surface_.face_count());
+  const Eigen::Vector3d q = on_face + offset_ * surface_.face_normals[face];
+  const auto& x = surface_.positions;
+  double w = 0;
+  for (const auto& t : surface_.faces) w += triangle_winding(q, x[t[0]], x[t[1]], x[t[2]]);
+  return std::abs(w) > 0.5;
 }
 
 OrientationScore score_orientation(std::span<const Eigen::Vector3d> normals, std::span<const Eigen::Vector3d> truth,

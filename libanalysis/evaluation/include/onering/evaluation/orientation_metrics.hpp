@@ -19,6 +19,23 @@ namespace onering::evaluation {
 /// seen from outside).
 double signed_volume(const ReferenceSurface& surface);
 
+/// Whether a point of a closed surface lies inside the solid it bounds. Where two parts of a mesh
+/// overlap (cow.off's tail passes through the surface of its body), the generalised winding
+/// number just outside the surface is about 1 instead of 0 on the buried part: a point sampled
+/// there is inside the object, and no point cloud shows an outward side for it.
+class InsideSolid {
+ public:
+  explicit InsideSolid(const ReferenceSurface& surface);
+  /// Whether the winding number at `on_face` (a point of face `face`), moved off it along the
+  /// face's outward normal by 1% of the mean edge length, is above 0.5 in magnitude (faces that
+  /// wind inward are allowed). O(F). \pre face < surface.face_count().
+  [[nodiscard]] bool operator()(const Eigen::Vector3d& on_face, std::size_t face) const;
+
+ private:
+  const ReferenceSurface& surface_;
+  double offset_ = 0;
+};
+
 struct OrientationScore {
   std::size_t points = 0;
   std::size_t outward = 0;     ///< confident and within 90 degrees of the outward truth
