@@ -24,6 +24,7 @@ onering_add_library(onering_analysis analysis
   src/method/adaptive_retry.cpp
   src/method/misfit_fallback.cpp
   src/method/noise_refit.cpp
+  src/method/gap_jet.cpp
   src/analyze.cpp
   src/io/analysis_io.cpp
 )

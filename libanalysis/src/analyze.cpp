@@ -3,6 +3,7 @@
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
 
+#include "method/gap_jet.hpp"
 #include "method/noise_refit.hpp"
 #include "method/search_state.hpp"
 #include "onering/core/parallel_for.hpp"
@@ -112,6 +113,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::vector<std::uint32_t> ring_flat(m * kn);
   std::vector<std::uint8_t> ring_len(m, 0);
   std::vector<float> gate_raw(params.noise_refit ? m : 0, 0.0f);
+  std::vector<std::uint8_t> gap(params.gap_jet_k > 0 ? m : 0, 0);  // the ring kept a gap after the retries
   const auto gate_k = static_cast<std::size_t>(params.noise_gate_k);
   auto gate_value = [&](std::size_t i, ThreadState& ts, std::size_t found) {
     if (found < gate_k) return;
@@ -154,6 +156,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
                           ts.result, timed ? &ts.times : nullptr);
     if (params.noise_refit && !gate_first) gate_value(i, ts, found);
     const PointResult& r = ts.result;
+    if (!gap.empty()) gap[i] = ts.search.final_gap && r.status == PointStatus::Ok;
     u.normals[i] = r.normal;
     u.shape[i] = r.shape;
     u.feature_size[i] = r.feature_size;
@@ -191,6 +194,20 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     }
   }
 
+  // Rings across a gap: where the noise refit did not already give a jet's normal.
+  std::size_t gap_jets = 0;
+  if (!gap.empty()) {
+    std::vector<std::uint32_t> gapped;
+    std::size_t r = 0;  // noise.refitted is ascending
+    for (std::size_t i = 0; i < m; ++i) {
+      while (r < noise.refitted.size() && noise.refitted[r] < i) ++r;
+      if (gap[i] && !(r < noise.refitted.size() && noise.refitted[r] == i))
+        gapped.push_back(static_cast<std::uint32_t>(i));
+    }
+    gap_jets = method::fit_gap_jets(index, merge.unique, gapped, u.normals, params, part_of(control, 1.0, 1.0))
+                   .size();
+  }
+
   // Scatter to input order; duplicates share their representative's result.
   const std::size_t n = points.size();
   PointAnalysis out;
@@ -217,6 +234,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (report) {
     report->times = {};
     for (const auto& s : state) report->times += s->times;
+    report->gap_jets = gap_jets;
     report->noise_refitted = noise.refitted.size();
     report->noise_scale_k = noise.scale_k;
     report->noise_gate_median = noise.gate_median;

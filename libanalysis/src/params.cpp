@@ -56,6 +56,9 @@ void AnalysisParams::validate() const {
   require(k_min >= 3 && k_min <= k && k <= k_max && k_max <= 255, "k_min/k_max", "3 <= k_min <= k <= k_max <= 255");
   require(k_step > 0 && k_step <= 1, "k_step", "in (0, 1]");
   require(max_retries >= 0, "max_retries", ">= 0");
+  require(gap_jet_k == 0 || (gap_jet_k >= 7 && gap_jet_k <= 10000), "gap_jet_k", "0 or in [7, 10000]");
+  require(gap_jet_max_residual >= 0, "gap_jet_max_residual", ">= 0");
+  require(gap_jet_max_offset >= 0, "gap_jet_max_offset", ">= 0");
   require(retry_min_spread >= 0 && retry_min_spread <= 1, "retry_min_spread", "in [0, 1]");
   require(noise_gate_k >= 7 && noise_gate_k <= 255, "noise_gate_k", "in [7, 255]");
   require(noise_gate_region >= 0 && noise_gate_region <= 1000, "noise_gate_region", "in [0, 1000]");
@@ -305,6 +308,15 @@ const std::vector<Field>& fields() {
       int_field("max_retries", "6.1", "at most this many retry sizes per point", &AnalysisParams::max_retries),
       real_field("retry_min_spread", "6.1", "a retry's neighbourhood must have variance ratio >= this (not thin)",
                  &AnalysisParams::retry_min_spread),
+      int_field("gap_jet_k", "-",
+                "a point whose ring keeps a gap after the retries takes a jet normal over this many nearest (0: off)",
+                &AnalysisParams::gap_jet_k),
+      real_field("gap_jet_max_residual", "-",
+                 "... where the jet's RMS residual is at most this x the distance to the farthest of them",
+                 &AnalysisParams::gap_jet_max_residual),
+      real_field("gap_jet_max_offset", "-",
+                 "... and the centroid of those neighbours is within this x that distance of the point",
+                 &AnalysisParams::gap_jet_max_offset),
       bool_field("noise_refit", "-",
                  "refit noisy points' normals by a jet over a larger neighbourhood, then their smooth shapes "
                  "(true/false)",

@@ -75,6 +75,7 @@ void retry_with_other_sizes(SearchState& s, const Eigen::Vector3d& d, const std:
     s.alt.k_used = static_cast<int>(kk);
     if (!needs_retry(s.alt)) {
       std::swap(r, s.alt);
+      s.final_gap = false;
       break;
     }
   }

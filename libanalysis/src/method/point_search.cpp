@@ -112,6 +112,7 @@ void analyse(SearchState& s, const Eigen::Vector3d& d, std::span<const Eigen::Ve
   }
   search_once(s, starts);
   choose_final(s, starts[0], r);
+  s.final_gap = s.result_gap;  // cleared by a retry that resolves it
   retry_with_other_sizes(s, d, starts, k, ks, r);
   fall_back_on_misfit(s, d, k, ks, r);
 
@@ -137,6 +138,7 @@ void analyse_point(SearchState& s, const Eigen::Vector3d& d, std::span<const Eig
   r.status = PointStatus::Ok;
   r.shape = ShapeClass::Flat;
   r.feature_size = r.noise_score = r.ring_score = r.confidence = 0;
+  s.final_gap = false;
   if (!times) {
     analyse(s, d, neighbours, r);
     return;

@@ -105,6 +105,7 @@ struct SearchState {
   std::vector<Eigen::Vector3d> jet_points;  // d and Q for the misfit fallback's jet
   std::vector<double> jet_angles;           // Q's angles around d at a normal
   bool result_gap = false;  // the last final choice's ring fails the no-gap test
+  bool final_gap = false;   // the result's ring still fails it after the retries (gap_jet_k)
 };
 
 /// Adds the time of its scope to one stage of StageTimes (table 2), when timing is on.

@@ -32,6 +32,9 @@ struct AnalysisReport {
   double noise_gate_median = 0;
   std::size_t noise_went_up = 0;  ///< of those, points whose region took the larger size noise_up_k
   int noise_up_k = 0;
+  /// Distinct points whose one-ring kept a gap after the retries and whose normal is a jet's over
+  /// gap_jet_k neighbours (params gap_jet_*).
+  std::size_t gap_jets = 0;
 };
 
 }  // namespace onering

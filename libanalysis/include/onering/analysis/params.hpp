@@ -198,6 +198,20 @@ struct AnalysisParams {
   /// fraction of the first: thinner ones (one scan line or contour) fit a plane trivially.
   double retry_min_spread = 0.05;
 
+  // --- Rings across a gap (not in the paper: docs/decisions.md, "Rings across a gap") -----------
+  /// A point whose one-ring still has a gap after the retries (contour slices farther apart
+  /// than k_max neighbours reach) takes the normal of a jet over its gap_jet_k nearest, where
+  /// that jet's RMS residual is at most gap_jet_max_residual times the distance to the farthest
+  /// of them: a smooth surface across the slices, not a crease or detail the jet would bend over.
+  /// The ring and the shape stay the search's. analyze() only; 0 turns it off.
+  int gap_jet_k = 100;
+  double gap_jet_max_residual = 0.025;
+  /// ... and where the point lies inside that neighbourhood: its centroid within this times the
+  /// same distance of the point. Slices on both sides leave it near 0; at a real boundary, or the
+  /// edge of a dense band, the neighbourhood is one-sided (a half disk: 0.42) and the jet's
+  /// normal there an extrapolation.
+  double gap_jet_max_offset = 0.3;
+
   // --- Confidence (docs/decisions.md, "Confidence") ---------------------------------------------
   /// confidence = exp(-e_s / confidence_noise_scale - e_p / confidence_ring_scale)
   double confidence_noise_scale = 0.1;
