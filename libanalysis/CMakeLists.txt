@@ -4,6 +4,7 @@ add_subdirectory(core)
 # onering::analysis — the method of sections 3-6: per-point normals, one-rings, shape classes.
 onering_add_library(onering_analysis analysis
   src/params.cpp
+  src/params_table.cpp
   src/point_analysis.cpp
   src/neighbourhood.cpp
   src/one_ring.cpp

@@ -60,7 +60,8 @@ void print_analysis_summary(const PointAnalysis& result, const AnalysisReport& r
     if (report.noise_up_k > 0) std::printf(", %zu of them over %d", report.noise_went_up, report.noise_up_k);
     std::printf("\n");
   }
-  if (report.gap_jets > 0) std::printf("gaps: %zu distinct points whose one-ring kept a gap took a jet's normal\n", report.gap_jets);
+  if (report.gap_jets > 0)
+    std::printf("gaps: %zu distinct points whose one-ring kept a gap took a jet's normal\n", report.gap_jets);
 }
 
 void print_orientation_summary(const OrientationResult& o) {

@@ -15,6 +15,7 @@
 #include "progress.hpp"
 
 #include "onering/analysis/analyze.hpp"
+#include "onering/core/parallel_for.hpp"
 #include "onering/evaluation/mesh_cases.hpp"
 #include "onering/evaluation/orientation_metrics.hpp"
 #include "onering/evaluation/reference_surface.hpp"
@@ -22,6 +23,7 @@
 #include "onering/reconstruct/neighbourhood_graph.hpp"
 #include "onering/reconstruct/orientation.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -55,17 +57,24 @@ struct Row {
 
 // The wrong points (inward, or flagged when `confident` is given) whose nearest point of the mesh
 // lies inside the solid, where the mesh overlaps itself: they have no outward side to find.
+// Each test is a pass over the mesh's faces, so they run in parallel.
 std::size_t wrong_inside(std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3d> normals,
                          std::span<const Eigen::Vector3d> truth, std::span<const std::uint8_t> confident,
-                         const evaluation::TriangleDistance& faces, const evaluation::InsideSolid& inside) {
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (normals[i].dot(truth[i]) > 0 && (confident.empty() || confident[i] != 0)) continue;
+                         const evaluation::TriangleDistance& faces, const evaluation::InsideSolid& inside,
+                         int threads) {
+  std::vector<std::uint32_t> wrong;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!(normals[i].dot(truth[i]) > 0 && (confident.empty() || confident[i] != 0)))
+      wrong.push_back(static_cast<std::uint32_t>(i));
+  std::vector<std::uint8_t> in(wrong.size(), 0);
+  RunControl rc;
+  rc.threads = threads;
+  parallel_for(wrong.size(), rc, [&](std::size_t s, int) {
     std::size_t face = 0;
-    const Eigen::Vector3d on_face = faces.closest(points[i], &face);
-    count += inside(on_face, face);
-  }
-  return count;
+    const Eigen::Vector3d on_face = faces.closest(points[wrong[s]], &face);
+    in[s] = inside(on_face, face) ? 1 : 0;
+  });
+  return static_cast<std::size_t>(std::count(in.begin(), in.end(), 1));
 }
 
 std::string share(const evaluation::OrientationScore& s) { return fmt("%.3f%%", 100 * s.outward_share()); }
@@ -83,7 +92,7 @@ std::filesystem::path cgal_binary(const BenchOrientOptions& o, const std::filesy
 
 PeerRun run_peer(const std::string& name, const std::string& command, const std::filesystem::path& out,
                  const std::filesystem::path& log, const evaluation::MeshCase& c, const NeighbourhoodGraph& graph,
-                 const evaluation::TriangleDistance& faces, const evaluation::InsideSolid& inside) {
+                 const evaluation::TriangleDistance& faces, const evaluation::InsideSolid& inside, int threads) {
   const std::vector<Eigen::Vector3d>& truth = c.truth;
   PeerRun r;
   r.name = name;
@@ -101,7 +110,7 @@ PeerRun run_peer(const std::string& name, const std::string& command, const std:
   }
   r.ran = true;
   r.score = evaluation::score_orientation(n, truth, {}, graph.offsets, graph.targets);
-  r.wrong_inside = wrong_inside(c.points.positions, n, truth, {}, faces, inside);
+  r.wrong_inside = wrong_inside(c.points.positions, n, truth, {}, faces, inside, threads);
   return r;
 }
 
@@ -157,7 +166,8 @@ int run_bench_orient(const BenchOrientOptions& o) {
     row.orient_seconds = r.seconds;
     const NeighbourhoodGraph graph = neighbourhood_graph(a);
     row.ours = evaluation::score_orientation(r.normals, c.truth, r.confident, graph.offsets, graph.targets);
-    row.ours_wrong_inside = wrong_inside(c.points.positions, r.normals, c.truth, r.confident, faces, inside);
+    row.ours_wrong_inside =
+        wrong_inside(c.points.positions, r.normals, c.truth, r.confident, faces, inside, threads_of(o.common));
     if (have_peers) {
       const std::filesystem::path xyz = o.out / (mesh_name + "_" + row.variant + ".xyz");
       write_vectors(xyz, c.points.positions);
@@ -170,7 +180,8 @@ int run_bench_orient(const BenchOrientOptions& o) {
         PeerRun p = run_peer("cgal_jet_mst", shell_quote(cgal.string()) + " jet " + shell_quote(xyz.string()) + " " +
                                                  shell_quote((o.out / "cgal_mst.normals").string()) + " --k " + k +
                                                  " --orient " + k,
-                             o.out / "cgal_mst.normals", o.out / "cgal_mst.log", c, graph, faces, inside);
+                             o.out / "cgal_mst.normals", o.out / "cgal_mst.log", c, graph, faces, inside,
+                             threads_of(o.common));
         const auto with = timing_value(o.out / "cgal_mst.log", "compute_s"), without = timing_value(plain_log, "compute_s");
         if (with && without) p.orient_seconds = *with - *without;
         row.peers.push_back(p);
@@ -181,7 +192,8 @@ int run_bench_orient(const BenchOrientOptions& o) {
         PeerRun p = run_peer("open3d", "/usr/bin/python3 " + shell_quote(o3d_script.string()) + " " +
                                            shell_quote(xyz.string()) + " " +
                                            shell_quote((o.out / "open3d.normals").string()) + " --k " + k,
-                             o.out / "open3d.normals", o.out / "open3d.log", c, graph, faces, inside);
+                             o.out / "open3d.normals", o.out / "open3d.log", c, graph, faces, inside,
+                             threads_of(o.common));
         p.orient_seconds = timing_value(o.out / "open3d.log", "orient_s");
         row.peers.push_back(p);
       } else {

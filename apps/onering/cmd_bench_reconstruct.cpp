@@ -126,7 +126,8 @@ struct Run {
 };
 
 Run run_size(const ReferenceSurface& mesh, const Truth& truth, const evaluation::TriangleDistance& td,
-             const evaluation::InsideSolid& inside, const BenchReconstructOptions& o, std::size_t n, bool open3d, const std::filesystem::path& mesh_out) {
+             const evaluation::InsideSolid& inside, const BenchReconstructOptions& o, std::size_t n, bool open3d,
+             const std::filesystem::path& mesh_out) {
   evaluation::MeshCaseParams cp;
   cp.n = n;
   cp.seed = o.seed;
@@ -183,8 +184,8 @@ std::string pct(double fraction) { return fmt("%.4f%%", 100 * fraction); }
 
 void print_scores(const char* who, const Scores& s, std::size_t n) {
   std::printf("  %-16s chi %3ld, %zu boundary / %zu non-manifold edges, %zu non-manifold vertices; vertices %.2f%% of "
-              "the points; to truth mean %s max %s; from truth mean %s max %s; faces against the true normal %zu (%s; %zu "
-              "of them over parts of the truth inside its solid)\n",
+              "the points; to truth mean %s max %s; from truth mean %s max %s; faces against the true normal %zu "
+              "(%s; %zu of them over parts of the truth inside its solid)\n",
               who, s.euler, s.topo.boundary_edges, s.topo.non_manifold_edges + s.topo.inconsistent_edges,
               s.topo.non_manifold_vertices, 100.0 * static_cast<double>(s.vertices) / static_cast<double>(n),
               pct(s.d.to_truth.mean).c_str(), pct(s.d.to_truth.max).c_str(), pct(s.d.from_truth.mean).c_str(),

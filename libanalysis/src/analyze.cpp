@@ -156,7 +156,10 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
                           ts.result, timed ? &ts.times : nullptr);
     if (params.noise_refit && !gate_first) gate_value(i, ts, found);
     const PointResult& r = ts.result;
-    if (!gap.empty()) gap[i] = ts.search.final_gap && r.status == PointStatus::Ok;
+    // Edges and corners keep their faces' normals (docs/decisions.md, "Rings across a gap").
+    if (!gap.empty())
+      gap[i] = ts.search.final_gap && r.status == PointStatus::Ok &&
+               (is_smooth(r.shape) || r.shape == ShapeClass::Boundary);
     u.normals[i] = r.normal;
     u.shape[i] = r.shape;
     u.feature_size[i] = r.feature_size;

@@ -70,7 +70,7 @@ TEST(GapJet, CreasesKeepTheSearchsNormal) {
   any.gap_jet_max_residual = 1e9;
   const double e_default = rms_deg(analyze(c.points), c), e_without = rms_deg(analyze(c.points, without_gap_jets()), c),
                e_any = rms_deg(analyze(c.points, any), c);
-  // Measured: default 15.80, without 15.78, with the residual test off 17.16 degrees.
+  // Measured: default 15.78, without 15.78, with the residual test off 17.12 degrees.
   EXPECT_LE(e_default, 1.01 * e_without) << "default " << e_default << ", without " << e_without;
   EXPECT_GT(e_any, e_default + 0.5) << "residual test off " << e_any << ", default " << e_default;
 }
@@ -98,7 +98,32 @@ TEST(GapJet, SameNormalsOnOneAndTwoThreads) {
   RunControl one, two;
   one.threads = 1;
   two.threads = 2;
-  const PointAnalysis a = analyze(c.points, AnalysisParams{}, one), b = analyze(c.points, AnalysisParams{}, two);
+  AnalysisReport report;
+  const PointAnalysis a = analyze(c.points, AnalysisParams{}, one, &report);
+  const PointAnalysis b = analyze(c.points, AnalysisParams{}, two);
+  EXPECT_GT(report.gap_jets, 0u);
+  EXPECT_EQ(a.normals, b.normals);
+}
+
+TEST(GapJet, OnlyGapsTheRetriesLeaveAreRefitted) {
+  // A retry that closes the gap clears the point's flag: without retries every ring with a gap
+  // is a candidate, so more points take a jet.
+  const evaluation::MeshCase c = contour_case("ellipsoid.off", 6000, 16);
+  AnalysisParams no_retries;
+  no_retries.adaptive_k = AdaptiveK::Off;
+  AnalysisReport with_retries, without;
+  (void)analyze(c.points, AnalysisParams{}, {}, &with_retries);
+  (void)analyze(c.points, no_retries, {}, &without);
+  EXPECT_LT(with_retries.gap_jets, without.gap_jets);  // measured: 1 066 and 4 728
+}
+
+TEST(GapJet, ACloudSmallerThanTheJetIsLeftAlone) {
+  const evaluation::MeshCase c = contour_case("ellipsoid.off", 6000, 16);
+  AnalysisParams huge;
+  huge.gap_jet_k = 10000;
+  AnalysisReport report;
+  const PointAnalysis a = analyze(c.points, huge, {}, &report), b = analyze(c.points, without_gap_jets());
+  EXPECT_EQ(report.gap_jets, 0u);
   EXPECT_EQ(a.normals, b.normals);
 }
 
@@ -118,6 +143,15 @@ TEST(GapJet, ParametersAreCheckedAndSettable) {
   EXPECT_THROW(p.validate(), ParameterError);
   p.gap_jet_max_residual = 0.025;
   p.gap_jet_max_offset = -0.1;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.gap_jet_max_offset = 0.3;
+  p.gap_jet_k = 10001;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.gap_jet_k = 100;
+  p.gap_jet_min_conditioning = 2;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.gap_jet_min_conditioning = 0.001;
+  p.gap_jet_max_residual = std::nan("");
   EXPECT_THROW(p.validate(), ParameterError);
 }
 

@@ -41,8 +41,9 @@ std::vector<std::uint32_t> fit_gap_jets(const KnnIndex& index, std::span<const E
     for (std::size_t j = 1; j <= found; ++j) centroid += b.pts[j];
     centroid /= static_cast<double>(found);
     if (!(radius > 0) || !((centroid - b.pts[0]).norm() <= p.gap_jet_max_offset * radius)) return;
-    const JetFit f = fit_jet(b.pts);
+    const JetFit f = fit_jet(b.pts, false, true);
     if (!f.ok || !(f.residual <= p.gap_jet_max_residual * radius)) return;
+    if (!(f.conditioning >= p.gap_jet_min_conditioning)) return;
     jet_normal[s] = on_side_of(f.normal, normals[i]);
     take[s] = 1;
   });

@@ -20,10 +20,12 @@
 namespace onering::method {
 
 /// For each point of `gapped` (ascending indices into `points`): fits a jet over the point and
-/// its gap_jet_k nearest, and where the jet's RMS residual is at most gap_jet_max_residual times
-/// the distance to the farthest of them, replaces normals[i] by the jet's normal on the side of
-/// normals[i]. Returns the points whose normal was replaced, ascending. Nothing when gap_jet_k
-/// is 0. Deterministic for any thread count.
+/// its gap_jet_k nearest, R the distance to the farthest of them, and where the centroid of
+/// those neighbours is within gap_jet_max_offset R of the point, the jet's RMS residual at most
+/// gap_jet_max_residual R and its conditioning at least gap_jet_min_conditioning, replaces
+/// normals[i] by the jet's normal on the side of normals[i]. A cloud of at most gap_jet_k points
+/// is left alone. Returns the points whose normal was replaced, ascending. Nothing when
+/// gap_jet_k is 0. Deterministic for any thread count.
 std::vector<std::uint32_t> fit_gap_jets(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                         std::span<const std::uint32_t> gapped, std::span<Eigen::Vector3d> normals,
                                         const AnalysisParams& p, const RunControl& control);

@@ -199,18 +199,24 @@ struct AnalysisParams {
   double retry_min_spread = 0.05;
 
   // --- Rings across a gap (not in the paper: docs/decisions.md, "Rings across a gap") -----------
-  /// A point whose one-ring still has a gap after the retries (contour slices farther apart
-  /// than k_max neighbours reach) takes the normal of a jet over its gap_jet_k nearest, where
-  /// that jet's RMS residual is at most gap_jet_max_residual times the distance to the farthest
-  /// of them: a smooth surface across the slices, not a crease or detail the jet would bend over.
-  /// The ring and the shape stay the search's. analyze() only; 0 turns it off.
+  /// A smooth or boundary point whose one-ring still has a gap after the retries (contour slices
+  /// farther apart than k_max neighbours reach; with adaptive_k = off, any ring with a gap) takes
+  /// the normal of a jet over its gap_jet_k nearest where the three tests below pass. The ring
+  /// and the shape stay the search's. analyze() only; 0 turns it off. It should exceed k_max:
+  /// the retries have tried every size up to that.
   int gap_jet_k = 100;
+  /// The jet fits them: RMS residual at most this times the distance to the farthest of them (a
+  /// smooth surface across the slices, not a crease or detail the jet would bend over).
   double gap_jet_max_residual = 0.025;
-  /// ... and where the point lies inside that neighbourhood: its centroid within this times the
-  /// same distance of the point. Slices on both sides leave it near 0; at a real boundary, or the
-  /// edge of a dense band, the neighbourhood is one-sided (a half disk: 0.42) and the jet's
-  /// normal there an extrapolation.
+  /// The point lies inside that neighbourhood: its centroid within this times the same distance
+  /// of the point. Slices on both sides leave it near 0; at a real boundary, or the edge of a
+  /// dense band, the neighbourhood is one-sided (a half disk: 0.42) and the jet's normal there
+  /// an extrapolation.
   double gap_jet_max_offset = 0.3;
+  /// The jet is well posed: the smallest eigenvalue of its normal equations with unit diagonal is
+  /// at least this. Points of one or two slices only fit a jet trivially (all heights 0 on one
+  /// slice, whose normal is then the slicing plane's).
+  double gap_jet_min_conditioning = 0.001;
 
   // --- Confidence (docs/decisions.md, "Confidence") ---------------------------------------------
   /// confidence = exp(-e_s / confidence_noise_scale - e_p / confidence_ring_scale)

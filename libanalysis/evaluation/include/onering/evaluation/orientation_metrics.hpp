@@ -22,10 +22,12 @@ double signed_volume(const ReferenceSurface& surface);
 /// Whether a point of a closed surface lies inside the solid it bounds. Where two parts of a mesh
 /// overlap (cow.off's tail passes through the surface of its body), the generalised winding
 /// number just outside the surface is about 1 instead of 0 on the buried part: a point sampled
-/// there is inside the object, and no point cloud shows an outward side for it.
+/// there is inside the object, and no point cloud shows an outward side for it. Near a sharp
+/// concave crease the offset along one face's normal can cross the other face and read inside.
 class InsideSolid {
  public:
-  explicit InsideSolid(const ReferenceSurface& surface);
+  explicit InsideSolid(const ReferenceSurface& surface);  ///< keeps a reference: `surface` must outlive it
+  explicit InsideSolid(ReferenceSurface&&) = delete;
   /// Whether the winding number at `on_face` (a point of face `face`), moved off it along the
   /// face's outward normal by 1% of the mean edge length, is above 0.5 in magnitude (faces that
   /// wind inward are allowed). O(F). \pre face < surface.face_count().
