@@ -200,13 +200,10 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   // Rings across a gap: where the noise refit did not already give a jet's normal.
   std::size_t gap_jets = 0;
   if (!gap.empty()) {
+    for (const std::uint32_t i : noise.refitted) gap[i] = 0;
     std::vector<std::uint32_t> gapped;
-    std::size_t r = 0;  // noise.refitted is ascending
-    for (std::size_t i = 0; i < m; ++i) {
-      while (r < noise.refitted.size() && noise.refitted[r] < i) ++r;
-      if (gap[i] && !(r < noise.refitted.size() && noise.refitted[r] == i))
-        gapped.push_back(static_cast<std::uint32_t>(i));
-    }
+    for (std::size_t i = 0; i < m; ++i)
+      if (gap[i]) gapped.push_back(static_cast<std::uint32_t>(i));
     gap_jets = method::fit_gap_jets(index, merge.unique, gapped, u.normals, params, part_of(control, 1.0, 1.0))
                    .size();
   }

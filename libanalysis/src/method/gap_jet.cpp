@@ -19,23 +19,15 @@ std::vector<std::uint32_t> fit_gap_jets(const KnnIndex& index, std::span<const E
   std::vector<std::uint32_t> changed;
   if (p.gap_jet_k <= 0 || gapped.empty()) return changed;
   const auto k = static_cast<std::size_t>(p.gap_jet_k);
-  struct Buffers {
-    std::vector<std::uint32_t> idx;
-    std::vector<double> d2;
-    std::vector<Eigen::Vector3d> pts;
-    explicit Buffers(std::size_t n) : idx(n), d2(n), pts(n + 1) {}
-  };
-  std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(thread_count(control)));
-  for (auto& b : buf) b = std::make_unique<Buffers>(k);
+  std::vector<std::unique_ptr<JetBuffers>> buf(static_cast<std::size_t>(thread_count(control)));
+  for (auto& b : buf) b = std::make_unique<JetBuffers>(k);
   std::vector<std::uint8_t> take(gapped.size(), 0);
   std::vector<Eigen::Vector3d> jet_normal(gapped.size());
   parallel_for(gapped.size(), control, [&](std::size_t s, int t) {
-    Buffers& b = *buf[static_cast<std::size_t>(t)];
+    JetBuffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = gapped[s];
-    const std::size_t found = index.neighbours_of(i, k, b.idx.data(), b.d2.data());
+    const std::size_t found = gather_nearest(index, points, i, k, b);
     if (found < k) return;  // a cloud smaller than the jet: keep the search's normal
-    b.pts[0] = points[i];
-    for (std::size_t j = 0; j < found; ++j) b.pts[j + 1] = points[b.idx[j]];
     const double radius = std::sqrt(b.d2[found - 1]);
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (std::size_t j = 1; j <= found; ++j) centroid += b.pts[j];

@@ -29,24 +29,15 @@ std::vector<int> jet_ladder(const AnalysisParams& p, std::size_t cap) {
   return ladder;
 }
 
-struct Buffers {
-  std::vector<std::uint32_t> idx;
-  std::vector<double> d2;
-  std::vector<Eigen::Vector3d> pts;
-  std::vector<float> values;
-  explicit Buffers(std::size_t k) : idx(k), d2(k), pts(k + 1), values(k + 1) {}
-};
+}  // namespace
 
-// pts[0] = point i, then its `found` nearest neighbours (nearest first).
-std::size_t gather(const KnnIndex& index, std::span<const Eigen::Vector3d> points, std::uint32_t i, std::size_t k,
-                   Buffers& b) {
+std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3d> points, std::uint32_t i,
+                           std::size_t k, JetBuffers& b) {
   const std::size_t found = index.neighbours_of(i, k, b.idx.data(), b.d2.data());
   b.pts[0] = points[i];
   for (std::size_t j = 0; j < found; ++j) b.pts[j + 1] = points[b.idx[j]];
   return found;
 }
-
-}  // namespace
 
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning) {
   JetFit out;
@@ -183,8 +174,8 @@ std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<con
   gated.assign(m, 0);
   const int threads = thread_count(control);
   const auto region = std::min(static_cast<std::size_t>(p.noise_gate_region), m - 1);
-  std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
-  for (auto& b : buf) b = std::make_unique<Buffers>(region);
+  std::vector<std::unique_ptr<JetBuffers>> buf(static_cast<std::size_t>(threads));
+  for (auto& b : buf) b = std::make_unique<JetBuffers>(region);
   // A quantile of the gate values of the point and its region.
   parallel_for(m, control, [&](std::size_t i, int t) {
     // A point whose own value is under half the threshold is not looked at: in a noisy cloud
@@ -192,7 +183,7 @@ std::vector<std::uint8_t> gate_noisy_points(const KnnIndex& index, std::span<con
     // and on clean data it spares almost every point the region's neighbour query.
     constexpr float kCandidate = 0.5f;  // of the threshold
     if (gate_raw[i] <= kCandidate * static_cast<float>(p.noise_gate_threshold)) return;
-    Buffers& b = *buf[static_cast<std::size_t>(t)];
+    JetBuffers& b = *buf[static_cast<std::size_t>(t)];
     const std::size_t found = index.neighbours_of(static_cast<std::uint32_t>(i), region, b.idx.data(), b.d2.data());
     b.values[0] = gate_raw[i];
     for (std::size_t j = 0; j < found; ++j) b.values[j + 1] = gate_raw[b.idx[j]];
@@ -224,8 +215,8 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   if (ladder.empty()) return rep;
   const int threads = thread_count(control);
   const auto kmax = static_cast<std::size_t>(ladder.back());
-  std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
-  for (auto& b : buf) b = std::make_unique<Buffers>(kmax);
+  std::vector<std::unique_ptr<JetBuffers>> buf(static_cast<std::size_t>(threads));
+  for (auto& b : buf) b = std::make_unique<JetBuffers>(kmax);
 
   std::vector<std::uint32_t> members;
   for (std::size_t i = 0; i < m; ++i)
@@ -250,9 +241,9 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
       refit_residual(samples * L, 0.0);
   std::vector<Eigen::Vector3d> refit_normal(samples * L, Eigen::Vector3d::Zero());
   parallel_for(samples, part_of(control, 0.0, 0.4), [&](std::size_t s, int t) {
-    Buffers& b = *buf[static_cast<std::size_t>(t)];
+    JetBuffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s * members.size() / samples];
-    const std::size_t found = gather(index, points, i, kmax, b);
+    const std::size_t found = gather_nearest(index, points, i, kmax, b);
     for (std::size_t l = 0; l < L; ++l) {
       const auto k = static_cast<std::size_t>(ladder[l]);
       if (k > found) break;
@@ -350,9 +341,9 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   std::vector<float> change(try_up ? members.size() : 0, std::numeric_limits<float>::infinity());
   std::vector<Eigen::Vector3d> up_normal(try_up ? members.size() : 0);
   parallel_for(members.size(), part_of(control, 0.4, 1.0), [&](std::size_t s, int t) {
-    Buffers& b = *buf[static_cast<std::size_t>(t)];
+    JetBuffers& b = *buf[static_cast<std::size_t>(t)];
     const std::uint32_t i = members[s];
-    const std::size_t found = gather(index, points, i, k_gather, b);
+    const std::size_t found = gather_nearest(index, points, i, k_gather, b);
     JetFit best;
     bool at_chosen = false;
     for (std::size_t l = chosen + 1; l-- > 0;) {
@@ -395,12 +386,12 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     for (std::size_t s = 0; s < members.size(); ++s) slot[members[s]] = static_cast<std::uint32_t>(s);
     const auto region = std::min(static_cast<std::size_t>(p.noise_up_region), m - 1);
     if (region > kmax) {  // the buffers hold kmax neighbours
-      for (auto& b : buf) b = std::make_unique<Buffers>(region);
+      for (auto& b : buf) b = std::make_unique<JetBuffers>(region);
     }
     std::vector<std::uint8_t> take(members.size(), 0);
     parallel_for(members.size(), control, [&](std::size_t s, int t) {
       if (!std::isfinite(change[s])) return;
-      Buffers& b = *buf[static_cast<std::size_t>(t)];
+      JetBuffers& b = *buf[static_cast<std::size_t>(t)];
       const std::size_t found = index.neighbours_of(members[s], region, b.idx.data(), b.d2.data());
       std::size_t c = 0;
       b.values[c++] = change[s];

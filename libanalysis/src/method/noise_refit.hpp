@@ -32,6 +32,22 @@ struct JetFit {
   double conditioning = 0;
 };
 
+/// Per-thread buffers of the stages that fit jets over a point's nearest in the cloud (the noise
+/// refit, the jets across gaps): room for k neighbours, the point itself first in `pts`, and
+/// one value per point for the medians of the noise stage.
+struct JetBuffers {
+  std::vector<std::uint32_t> idx;
+  std::vector<double> d2;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<float> values;
+  explicit JetBuffers(std::size_t k) : idx(k), d2(k), pts(k + 1), values(k + 1) {}
+};
+
+/// Fills b.pts with point i, then its nearest neighbours (at most k, nearest first; b.idx and
+/// b.d2 with their indices and squared distances) and returns how many neighbours were found.
+std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3d> points, std::uint32_t i,
+                           std::size_t k, JetBuffers& b);
+
 /// Fits z = a x^2 + b xy + c y^2 + d x + e y + f in the PCA frame of `pts` (pts[0] = the point),
 /// by least squares; `weighted`: with Epanechnikov weights 1 - (d / R)^2 of the distance d to the
 /// point, R just beyond the farthest point (frame and fit both weighted).
