@@ -103,6 +103,21 @@ TEST(ReconstructCli, RefusesTwoSurfacesWithOneLineAndWritesNothing) {
   EXPECT_EQ(dir.files(), std::vector<std::string>{"in.xyz"});
 }
 
+// The bundled kitten scan has genus 1 (its tail joins its body: `onering repair` gives genus 1).
+// The handle test of step 0 misses that loop at 5 210 points, and the disks then meet in a band
+// that is not connected. That refusal must name the case and point to repair too.
+TEST(ReconstructCli, RefusesTheKittensHandleWithOneLinePointingToRepair) {
+  test::TempDir dir;
+  const std::string kitten = std::string(ONERING_DATA_DIR) + "/kitten.xyz";
+  const test::CliRun r = run("reconstruct -q " + kitten + " -o " + (dir / "out.ply").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_NE(r.out.find("cannot reconstruct"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("onering repair"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("kitten.xyz"), std::string::npos) << r.out;
+  EXPECT_TRUE(dir.files().empty());
+}
+
 TEST(ReconstructCli, BadOutputNameIsRefusedBeforeTheWork) {
   test::TempDir dir;
   write_xyz(dir / "in.xyz", sphere_cloud(500, 5));
