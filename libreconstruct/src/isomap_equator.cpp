@@ -137,8 +137,8 @@ Equator isomap_equator(const NeighbourhoodGraph& g, std::span<const Eigen::Vecto
       for (const std::uint32_t j : g.neighbours(i)) member[j] = 1;
     s = restrict_to(g, pos, member, local);
     if (component_count(s) > 1)
-      // Two disks on a surface with a handle meet in two loops; the handle test of step 0 misses
-      // a handle whose cycle lies within one level band (the bundled kitten's tail at 5 210 points).
+      // Disks grown on a surface with a handle need not meet in one loop, and the handle test of
+      // step 0 misses some handles (the bundled kitten's, at 5 210 points).
       throw InputError(
           "cannot reconstruct: the band where the two disks meet is not connected (a handle, or parts the one-rings do "
           "not join; the spherical embedding needs one closed genus-0 surface); run 'onering repair' for a watertight "
