@@ -38,6 +38,7 @@ SearchState::SearchState(const AnalysisParams& p) : params(p) {
   jet_points.reserve(kmax + 1);
   jet_angles.reserve(kmax);
   member.reserve(kmax);
+  by_angle.reserve(kmax);
   best.ring.reserve(kmax);
   best_smooth.ring.reserve(kmax);
   feature_start.ring.reserve(kmax);

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 namespace onering::method {
 
@@ -33,9 +34,18 @@ bool removable(const SearchState& s, const RingMembers& ring, std::size_t pos) {
   if (span >= std::numbers::pi) return true;
   const double ex = p.x[next] - p.x[prev], ey = p.y[next] - p.y[prev];
   const double tol = 1e-9 * s.ring_nb.mean_distance * std::sqrt(ex * ex + ey * ey);
-  for (std::size_t j = 0; j < s.ring_nb.size(); ++j) {
+  // Only the points within the merged wedge can lie in the new triangle: walk Q counter-clockwise
+  // from prev's direction (s.by_angle) until the wedge ends. ccw_angle(a0, .) grows along the walk.
+  const std::vector<int>& order = s.by_angle;
+  const std::size_t k = order.size();
+  const auto first = static_cast<std::size_t>(
+      std::upper_bound(order.begin(), order.end(), a0,
+                       [&](double a, int j) { return a < p.angle[static_cast<std::size_t>(j)]; }) -
+      order.begin());
+  for (std::size_t t = 0; t < k; ++t) {
+    const auto j = static_cast<std::size_t>(order[(first + t) % k]);
+    if (ccw_angle(a0, p.angle[j]) >= span) break;
     if ((s.member[j] && j != self) || j == prev || j == next) continue;
-    if (ccw_angle(a0, p.angle[j]) >= span) continue;
     const double cross = ex * (p.y[j] - p.y[prev]) - ey * (p.x[j] - p.x[prev]);
     if (cross > tol) return false;
   }
@@ -241,6 +251,11 @@ void optimise_ring(SearchState& s, const Candidate& start, int restart) {
     {
       const StageTimer timer(s.times, &StageTimes::one_ring);
       s.proj.project(s.ring_nb, n);
+      s.by_angle.resize(s.ring_nb.size());
+      std::iota(s.by_angle.begin(), s.by_angle.end(), 0);
+      std::sort(s.by_angle.begin(), s.by_angle.end(), [&](int a, int b) {
+        return s.proj.angle[static_cast<std::size_t>(a)] < s.proj.angle[static_cast<std::size_t>(b)];
+      });
     }
     remove_points(s, greedy);
     if (s.removed.empty()) break;
