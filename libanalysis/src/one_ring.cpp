@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace onering {
@@ -44,6 +45,25 @@ bool inside_ring(const TangentProjection& proj, const RingMembers& ring, std::si
   if (ccw_angle(proj.angle[a], proj.angle[b]) >= std::numbers::pi) return false;  // a gap: no triangle
   return inside_wedge(proj.x[a], proj.y[a], proj.x[b], proj.y[b], proj.x[j], proj.y[j], tol);
 }
+
+// Membership of Q's points in a ring: a bit mask when Q has at most 64 points (the default k of
+// 25 and the retries' 50), else a search of the ring (rings are small).
+class RingMembership {
+ public:
+  RingMembership(const RingMembers& ring, std::size_t k) : ring_(ring), use_mask_(k <= 64) {
+    if (use_mask_)
+      for (const int j : ring) mask_ |= std::uint64_t{1} << static_cast<unsigned>(j);
+  }
+  [[nodiscard]] bool contains(std::size_t j) const {
+    return use_mask_ ? ((mask_ >> j) & 1u) != 0
+                     : std::find(ring_.begin(), ring_.end(), static_cast<int>(j)) != ring_.end();
+  }
+
+ private:
+  const RingMembers& ring_;
+  bool use_mask_;
+  std::uint64_t mask_ = 0;
+};
 }  // namespace
 
 bool same_members(const RingMembers& a, const RingMembers& b) {
@@ -99,9 +119,10 @@ void ring_from_projection(const Neighbourhood& q, const TangentProjection& proj,
   const double tol = 1e-9 * q.mean_distance;
   scratch.clear();  // now: points to insert
   if (ring.size() >= 3) {
+    const RingMembership in_ring(ring, k);
     for (std::size_t j = 0; j < k; ++j) {
       if (proj.at_origin(j, q)) continue;
-      if (std::find(ring.begin(), ring.end(), static_cast<int>(j)) != ring.end()) continue;
+      if (in_ring.contains(j)) continue;
       if (inside_ring(proj, ring, j, tol)) scratch.push_back(static_cast<int>(j));
     }
   }
@@ -131,8 +152,9 @@ bool ring_is_valid_under(const Neighbourhood& q, const TangentProjection& proj, 
   // (c) containment
   const double tol = 1e-9 * q.mean_distance;
   const std::size_t k = q.size();
+  const RingMembership in_ring(ring, k);
   for (std::size_t j = 0; j < k; ++j) {
-    if (std::find(ring.begin(), ring.end(), static_cast<int>(j)) != ring.end()) continue;
+    if (in_ring.contains(j)) continue;
     if (proj.at_origin(j, q)) return false;
     if (inside_ring(proj, scratch, j, tol)) return false;
   }
