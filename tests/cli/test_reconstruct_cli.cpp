@@ -103,9 +103,9 @@ TEST(ReconstructCli, RefusesTwoSurfacesWithOneLineAndWritesNothing) {
   EXPECT_EQ(dir.files(), std::vector<std::string>{"in.xyz"});
 }
 
-// The bundled kitten scan has genus 1 (its tail joins its body: `onering repair` gives genus 1).
-// The handle test of step 0 misses that loop at 5 210 points, and the disks then meet in a band
-// that is not connected. That refusal must name the case and point to repair too.
+// The bundled kitten scan has genus 1 (by `onering repair`). The handle test of step 0 misses its
+// handle at 5 210 points, and the disks then meet in a band that is not connected. That refusal
+// must name the case and point to repair too.
 TEST(ReconstructCli, RefusesTheKittensHandleWithOneLinePointingToRepair) {
   test::TempDir dir;
   const std::string kitten = std::string(ONERING_DATA_DIR) + "/kitten.xyz";
@@ -114,6 +114,7 @@ TEST(ReconstructCli, RefusesTheKittensHandleWithOneLinePointingToRepair) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_NE(r.out.find("cannot reconstruct"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("onering repair"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not connected"), std::string::npos) << r.out;  // step 2's refusal, not step 0's
   EXPECT_NE(r.out.find("kitten.xyz"), std::string::npos) << r.out;
   EXPECT_TRUE(dir.files().empty());
 }

@@ -35,7 +35,9 @@ bool removable(const SearchState& s, const RingMembers& ring, std::size_t pos) {
   const double ex = p.x[next] - p.x[prev], ey = p.y[next] - p.y[prev];
   const double tol = 1e-9 * s.ring_nb.mean_distance * std::sqrt(ex * ex + ey * ey);
   // Only the points within the merged wedge can lie in the new triangle: walk Q counter-clockwise
-  // from prev's direction (s.by_angle) until the wedge ends. ccw_angle(a0, .) grows along the walk.
+  // from prev's direction (s.by_angle) until the wedge ends. ccw_angle(a0, .) grows along the walk
+  // except at the seam, where an angle of -pi (y = -0) can come out one ulp below the +pi before
+  // it: a point at +pi does not end the walk.
   const std::vector<int>& order = s.by_angle;
   const std::size_t k = order.size();
   const auto first = static_cast<std::size_t>(
@@ -44,7 +46,10 @@ bool removable(const SearchState& s, const RingMembers& ring, std::size_t pos) {
       order.begin());
   for (std::size_t t = 0; t < k; ++t) {
     const auto j = static_cast<std::size_t>(order[(first + t) % k]);
-    if (ccw_angle(a0, p.angle[j]) >= span) break;
+    if (ccw_angle(a0, p.angle[j]) >= span) {
+      if (p.angle[j] == std::numbers::pi) continue;
+      break;
+    }
     if ((s.member[j] && j != self) || j == prev || j == next) continue;
     const double cross = ex * (p.y[j] - p.y[prev]) - ey * (p.x[j] - p.x[prev]);
     if (cross > tol) return false;
