@@ -38,7 +38,7 @@ bool removable(const SearchState& s, const RingMembers& ring, std::size_t pos) {
   // from prev's direction (s.by_angle) until the wedge ends. ccw_angle(a0, .) grows along the walk
   // except at the seam, where an angle of -pi (y = -0) can come out one ulp below the +pi before
   // it: a point at +pi does not end the walk.
-  const std::vector<int>& order = s.by_angle;
+  const RingMembers& order = s.by_angle;
   const std::size_t k = order.size();
   const auto first = static_cast<std::size_t>(
       std::upper_bound(order.begin(), order.end(), a0,
@@ -258,9 +258,7 @@ void optimise_ring(SearchState& s, const Candidate& start, int restart) {
       s.proj.project(s.ring_nb, n);
       s.by_angle.resize(s.ring_nb.size());
       std::iota(s.by_angle.begin(), s.by_angle.end(), 0);
-      std::sort(s.by_angle.begin(), s.by_angle.end(), [&](int a, int b) {
-        return s.proj.angle[static_cast<std::size_t>(a)] < s.proj.angle[static_cast<std::size_t>(b)];
-      });
+      order_by_angle(s.proj, s.by_angle);
     }
     remove_points(s, greedy);
     if (s.removed.empty()) break;

@@ -71,7 +71,7 @@ struct SearchState {
   RingScorer scorer, pair_scorer;
   RingMembers pair_ring;
   std::vector<char> member;  // per neighbour: in `trial`
-  std::vector<int> by_angle;  // Q's indices by projected angle under `proj` (the removal check's walk)
+  RingMembers by_angle;      // all of Q by projected angle under `proj` (the removal check's walk)
   std::vector<int> removed;  // the removal sequence of one round (indices into Q)
   RingMembers round_start, without;
   std::vector<double> prefix_score;  // e_p after each removal of the round (index = removals)
