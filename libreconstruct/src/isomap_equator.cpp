@@ -140,9 +140,8 @@ Equator isomap_equator(const NeighbourhoodGraph& g, std::span<const Eigen::Vecto
       // Disks grown on a surface with a handle need not meet in one loop, and the handle test of
       // step 0 misses some handles (the bundled kitten's, at 5 210 points).
       throw InputError(
-          "cannot reconstruct: the band where the two disks meet is not connected (a handle, or parts the one-rings do "
-          "not join; the spherical embedding needs one closed genus-0 surface); run 'onering repair' for a watertight "
-          "mesh of it");
+          "the band where the two disks meet is not connected (a handle, or parts the one-rings do not join; the "
+          "spherical embedding needs one closed genus-0 surface); run 'onering repair' for a watertight mesh of it");
   }
   const std::size_t nb = band_points.size();
 

@@ -93,9 +93,12 @@ void describe_mesh(const Mesh& m, std::span<const std::uint32_t> point_of, const
   r.long_edge_ratio = p.long_edge_ratio;
 }
 
+// Every refusal reads the same whichever step finds the problem; the step says what it found.
+std::string refusal(const std::string& reason) { return "cannot reconstruct: " + reason; }
+
 }  // namespace
 
-std::string refusal_message(const EmbeddingInput& check) { return "cannot reconstruct: " + check.reason; }
+std::string refusal_message(const EmbeddingInput& check) { return refusal(check.reason); }
 
 SphericalEmbedding spherical_embedding(const PointSet& points, const PointAnalysis& a,
                                        const SphericalEmbeddingParams& p, const RunControl& control) {
@@ -127,8 +130,13 @@ SphericalEmbedding spherical_embedding(const PointSet& points, const PointAnalys
   r.diameter = disks.diameter;
   r.seconds.disks = clock.lap();
   if (disks.band_size < 3)
-    throw InputError("cannot reconstruct: the two disks meet in fewer than 3 points (too few points to embed)");
-  const Equator eq = isomap_equator(g, pos, disks.band, p.isomap);
+    throw InputError(refusal("the two disks meet in fewer than 3 points (too few points to embed)"));
+  Equator eq;
+  try {
+    eq = isomap_equator(g, pos, disks.band, p.isomap);
+  } catch (const InputError& e) {
+    throw InputError(refusal(e.what()));
+  }
   r.equator_eigen_ratio = eq.lambda1 > 0 ? eq.lambda2 / eq.lambda1 : 0.0;
   r.equator_largest_gap = eq.largest_gap;
   r.landmarks = eq.landmarks;
