@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -39,6 +41,27 @@ TEST(KnnIndex, NeighboursOfEqualBruteForceOnRandomCloudWithDuplicates) {
       EXPECT_DOUBLE_EQ(d2[j], (p[idx[j]] - p[i]).squaredNorm());
     }
   }
+}
+
+TEST(KnnIndex, AnyWithinAgreesWithBruteForceAtRandomPositionsAndRadii) {
+  const auto p = test::random_cloud(2000, 9);
+  const KnnIndex index(p);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), r(0.0, 0.3);
+  std::size_t hits = 0, misses = 0;
+  for (int c = 0; c < 2000; ++c) {
+    const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+    const double r2 = std::pow(r(rng), 2);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& x : p) nearest = std::min(nearest, (x - q).squaredNorm());
+    ASSERT_EQ(index.any_within(q, r2), nearest < r2) << "query " << c;
+    (nearest < r2 ? hits : misses) += 1;
+  }
+  EXPECT_GT(hits, 100u);  // both answers are exercised
+  EXPECT_GT(misses, 100u);
+  EXPECT_TRUE(index.any_within(p[5], 1e-30));  // a point of the cloud is nearer than any radius
+  EXPECT_FALSE(index.any_within(p[5], 0.0));
+  EXPECT_FALSE(KnnIndex(std::vector<Eigen::Vector3d>{}).any_within(p[5], 1.0));
 }
 
 // Queries of 200 neighbours and more go through a heap instead of nanoflann's sorted insertion

@@ -118,6 +118,37 @@ KnnIndex& KnnIndex::operator=(KnnIndex&&) noexcept = default;
 
 std::size_t KnnIndex::size() const { return impl_->cloud.pts.size(); }
 
+namespace {
+// A result set that only asks whether anything lies nearer than r2: nanoflann prunes every cell
+// beyond r2, and the first point inside ends the search (addPoint returning false).
+class AnyWithin {
+ public:
+  using DistanceType = double;
+  using IndexType = std::uint32_t;
+  using CountType = std::size_t;
+  explicit AnyWithin(double r2) : r2_(r2) {}
+  [[nodiscard]] std::size_t size() const { return found_ ? 1 : 0; }
+  [[nodiscard]] bool full() const { return true; }
+  bool addPoint(double dist, std::uint32_t) {
+    if (dist < r2_) found_ = true;
+    return !found_;
+  }
+  [[nodiscard]] double worstDist() const { return r2_; }
+  [[nodiscard]] bool found() const { return found_; }
+
+ private:
+  double r2_;
+  bool found_ = false;
+};
+}  // namespace
+
+bool KnnIndex::any_within(const Eigen::Vector3d& q, double r2) const {
+  if (size() == 0 || !(r2 > 0)) return false;
+  AnyWithin result(r2);
+  impl_->tree.findNeighbors(result, q.data(), nanoflann::SearchParams());
+  return result.found();
+}
+
 std::size_t KnnIndex::nearest(const Eigen::Vector3d& q, std::size_t k, std::uint32_t* idx, double* dist2) const {
   if (k == 0 || size() == 0) return 0;
   if (k >= kHeapFrom) {

@@ -35,6 +35,11 @@ class KnnIndex {
   /// The k nearest points to an arbitrary position, nearest first. Returns min(k, size()).
   std::size_t nearest(const Eigen::Vector3d& q, std::size_t k, std::uint32_t* idx, double* dist2) const;
 
+  /// Whether some point lies nearer to q than squared distance r2 (strictly, as nanoflann
+  /// compares). The search stops at the first such point and never looks further out than r2,
+  /// which makes it cheap where q is far from all points.
+  [[nodiscard]] bool any_within(const Eigen::Vector3d& q, double r2) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
