@@ -68,6 +68,7 @@ void print_orientation_summary(const OrientationResult& o) {
   std::printf("orientation: %zu component(s), %zu turned outward", o.components, o.flipped_components);
   if (o.small_components > 0) std::printf(", %zu stray point(s) or cluster(s)", o.small_components);
   if (o.ambiguous_components > 0) std::printf(", %zu open or flat (no outside)", o.ambiguous_components);
+  if (o.visibility_turned > 0) std::printf(", %zu point(s) of thin parts turned back by visibility", o.visibility_turned);
   std::printf("; %zu point(s) could not be oriented with confidence (%.2f s)\n", o.unoriented, o.seconds);
 }
 

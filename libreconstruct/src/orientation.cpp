@@ -7,16 +7,22 @@
 //    oriented neighbours is oriented next, by the weighted vote of all its oriented neighbours
 //    (not of one tree edge, as in an MST), so one weak edge cannot flip a region.
 // 3. Refinement: points whose neighbours' weighted vote is against them flip, until none does.
-// 4. Outward: per component, the generalised winding number of its oriented fan soup just
-//    inside and just outside its points; components inside other components (cavities) by the
-//    parity of their nesting.
+// 4. Outward: per component, the signed volume of its oriented fan soup; components inside
+//    other components (cavities) by the parity of their nesting, tested with the generalised
+//    winding number.
+// 5. Visibility: on thin parts, where the rings reach round and the votes agree with a side
+//    turned over, each uncertain point reads its outside off the points its normal's line meets;
+//    a minimum cut of the readings against the votes turns such regions back.
 
 #include "onering/reconstruct/orientation.hpp"
 
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
+#include "onering/core/parallel_for.hpp"
 #include "onering/core/winding_number.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
+
+#include "min_cut.hpp"
 
 #include <Eigen/Geometry>
 
@@ -145,6 +151,14 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     if (flips == 0) break;
   }
 
+  auto spacing = [&](std::uint32_t i) {
+    double s = 0;
+    const auto ring = a.rings.ring(i);
+    for (const std::uint32_t j : ring) s += (pos[j] - pos[i]).norm();
+    return ring.empty() ? 0.0 : s / static_cast<double>(ring.size());
+  };
+  std::vector<std::int8_t> outward(n, 0);  // +1: +n_i is the clear side, -1: -n_i is
+
   // 4. Outward, per component.
   OrientationResult r;
   const Components comp = connected_components(g, a);
@@ -166,12 +180,6 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
         if (f.dot(normal(i)) > 0) out.push_back({i, b, c});
       }
     }
-  };
-  auto spacing = [&](std::uint32_t i) {
-    double s = 0;
-    const auto ring = a.rings.ring(i);
-    for (const std::uint32_t j : ring) s += (pos[j] - pos[i]).norm();
-    return ring.empty() ? 0.0 : s / static_cast<double>(ring.size());
   };
   auto sample = [](const std::vector<std::uint32_t>& m, std::size_t count) {
     std::vector<std::uint32_t> s;
@@ -249,6 +257,62 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   }
   for (std::size_t c = 0; c < comp.count; ++c) r.ambiguous_components += ambiguous[c];
 
+  if (p.visibility_weight > 0 && !seeds.empty()) {
+    const KnnIndex all(pos);
+    const int steps = p.visibility_step > 0 && p.visibility_reach >= p.visibility_start
+                          ? 1 + static_cast<int>(std::floor((p.visibility_reach - p.visibility_start) / p.visibility_step + 1e-9))
+                          : 0;
+    const RunControl rays = part_of(control, 0.8, 0.95);
+    parallel_for(seeds.size(), rays, [&](std::size_t s, int) {
+      const std::uint32_t i = seeds[s];
+      if (a.confidence[i] >= p.visibility_max_confidence) return;
+      const double h = spacing(i);
+      if (!(h > 0)) return;
+      const double r2 = p.visibility_radius * p.visibility_radius * h * h;
+      auto meets = [&](double side) {
+        for (int k = 0; k < steps; ++k) {
+          const double t = p.visibility_start + k * p.visibility_step;
+          if (all.any_within(pos[i] + side * t * h * a.normals[i], r2)) return true;
+        }
+        return false;
+      };
+      const bool ahead = meets(1.0), behind = meets(-1.0);
+      if (ahead != behind) outward[i] = ahead ? -1 : 1;
+    });
+    r.visibility_readings = static_cast<std::size_t>(std::count_if(outward.begin(), outward.end(), [](std::int8_t o) { return o != 0; }));
+    detail::MinCut cut(n);
+    bool any = false;
+    for (const std::uint32_t i : seeds) {
+      const std::size_t c = comp.label[i];
+      if (!large[c]) continue;
+      for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+        const std::uint32_t j = g.targets[e];
+        if (j > i) cut.add_edge(i, j, std::max(0.0, vote[e] * sign[i] * sign[j]));
+      }
+      // Every point holds to its sign a little, so that a region with no readings (most of a
+      // thick part) is not the cheap side to turn over.
+      cut.add_source(i, p.visibility_anchor);
+      const int keep = outward[i] * sign[i] * (flip[c] ? -1 : 1);
+      if (keep > 0) cut.add_source(i, p.visibility_weight);
+      if (keep < 0) cut.add_sink(i, p.visibility_weight);
+      any = any || keep != 0;
+    }
+    if (any) {
+      cut.solve();
+      // Which way a whole component faces is the outward test's to say: a cut that would turn
+      // most of one over is not taken there.
+      std::vector<std::size_t> turned(comp.count, 0);
+      for (const std::uint32_t i : seeds) turned[comp.label[i]] += large[comp.label[i]] && cut.sink_side(i);
+      for (const std::uint32_t i : seeds) {
+        const std::size_t c = comp.label[i];
+        if (large[c] && cut.sink_side(i) && 2 * turned[c] < members[c].size()) {
+          sign[i] = static_cast<std::int8_t>(-sign[i]);
+          ++r.visibility_turned;
+        }
+      }
+    }
+  }
+
   r.normals.resize(n);
   r.confident.assign(n, 1);
   for (const std::uint32_t v : seeds) {
@@ -296,6 +360,11 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       const double same = r.normals[v].dot(a.normals[v]) * r.normals[w].dot(a.normals[w]) > 0 ? 1.0 : -1.0;
       sum += vote[e] * same;
       total += std::abs(vote[e]);
+    }
+    // The visibility reading took part in the cut, so it takes part here.
+    if (outward[v] != 0) {
+      sum += p.visibility_weight * outward[v] * (r.normals[v].dot(a.normals[v]) > 0 ? 1.0 : -1.0);
+      total += p.visibility_weight;
     }
     if (total > 0 && sum < p.min_agreement * total) r.confident[v] = 0;
   }

@@ -1,5 +1,6 @@
 // Outward orientation over the one-ring graph, scored against outward truth: a bundled CAD model
-// (uniform and contour samples), several components, a cavity, a thin plate, and the flags.
+// (uniform and contour samples), several components, a cavity, a thin plate, a thin tail, and the
+// flags.
 
 #include "onering/analysis/analyze.hpp"
 #include "onering/evaluation/mesh_cases.hpp"
@@ -15,6 +16,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <random>
 
 namespace onering {
@@ -119,6 +121,75 @@ TEST(Orientation, AThinPlateKeepsItsTwoSidesApart) {
   const Oriented o = orient_and_score(ps, truth);
   EXPECT_GE(o.score.outward_share(), 0.99) << o.score.inward << " inward, " << o.score.unoriented << " unoriented";
   EXPECT_LT(o.score.largest_wrong_share(), 0.005);
+}
+
+// A ball of radius 0.5 with a tail along +x: a tube of radius `tail_radius` from the ball out to
+// x = 1, closed by a half sphere. Uniform by area, with the outward truth.
+void ball_with_tail(PointSet& ps, std::vector<Eigen::Vector3d>& truth, std::size_t n, double tail_radius,
+                    std::uint64_t seed) {
+  const double R = 0.5, r = tail_radius, x0 = std::sqrt(R * R - r * r), x1 = 1.0;
+  const double a_ball = 4 * std::numbers::pi * R * R, a_tube = 2 * std::numbers::pi * r * (x1 - x0),
+               a_cap = 2 * std::numbers::pi * r * r;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  while (ps.positions.size() < n) {
+    const double pick = u(rng) * (a_ball + a_tube + a_cap);
+    Eigen::Vector3d p, t;
+    if (pick < a_ball) {
+      t = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      p = R * t;
+      if (p.x() > 0 && p.y() * p.y() + p.z() * p.z() < r * r) continue;  // under the tail
+    } else if (pick < a_ball + a_tube) {
+      const double phi = 2 * std::numbers::pi * u(rng);
+      t = Eigen::Vector3d(0, std::cos(phi), std::sin(phi));
+      p = Eigen::Vector3d(x0 + u(rng) * (x1 - x0), 0, 0) + r * t;
+    } else {
+      t = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      if (t.x() < 0) t.x() = -t.x();
+      p = Eigen::Vector3d(x1, 0, 0) + r * t;
+    }
+    ps.positions.push_back(p);
+    truth.push_back(t);
+  }
+}
+
+TEST(Orientation, AThinTailIsNotTurnedOver) {
+  // A tail about one point spacing across (radius 0.011-0.012 at a spacing of 0.0126): its
+  // one-rings reach round it and its votes can agree with a side turned over. Measured without
+  // the visibility step (docs/reconstruction.md, "Visibility"): 219 of 219, 57 of 255 and 268 of
+  // 268 tail points inward in the first three cases, 0 of 226 in the last; with it, 0, 2, 0, 0.
+  struct Case {
+    double radius;
+    std::uint64_t seed;
+  };
+  std::size_t turned_without = 0;
+  for (const Case c : {Case{0.011, 2}, Case{0.011, 3}, Case{0.012, 3}, Case{0.012, 1}}) {
+    PointSet ps;
+    std::vector<Eigen::Vector3d> truth;
+    ball_with_tail(ps, truth, 20000, c.radius, c.seed);
+    const PointAnalysis a = analyze(ps, {}, {});
+    const NeighbourhoodGraph g = neighbourhood_graph(a);
+    OrientationParams without;
+    without.visibility_weight = 0;
+    auto tail_wrong = [&](const OrientationResult& r) {
+      std::size_t tail = 0, wrong = 0;
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.positions[i].x() > 0.52) {
+          ++tail;
+          wrong += !(r.normals[i].dot(truth[i]) > 0 && r.confident[i]);
+        }
+      return static_cast<double>(wrong) / static_cast<double>(tail);
+    };
+    const OrientationResult with = orient_normals(ps, a, {}, {});
+    const auto score = evaluation::score_orientation(with.normals, truth, with.confident, g.offsets, g.targets);
+    EXPECT_LE(tail_wrong(with), 0.02) << "radius " << c.radius << ", seed " << c.seed;
+    EXPECT_GE(score.outward_share(), 0.999) << "radius " << c.radius << ", seed " << c.seed;
+    EXPECT_LT(score.largest_wrong_share(), 0.005) << "radius " << c.radius << ", seed " << c.seed;
+    turned_without += tail_wrong(orient_normals(ps, a, without, {})) > 0.2;
+  }
+  // The cases must still be ones the votes alone get wrong, or they no longer test the step.
+  EXPECT_GE(turned_without, 2u);
 }
 
 TEST(Orientation, SameResultForAnyThreadCount) {

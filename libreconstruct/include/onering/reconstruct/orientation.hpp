@@ -8,7 +8,10 @@
 /// and, where both rings hold the edge, by whether the two rings wind the same way around it;
 /// votes are weighted by the points' confidence. Each connected component is then turned outward by the signed volume of its
 /// oriented one-ring soup, and components enclosed by others (cavities) by the parity of their
-/// nesting, tested with the generalised winding number.
+/// nesting, tested with the generalised winding number. Last, on parts thinner than a few
+/// spacings, where the rings reach round and a whole side can turn over with every vote agreeing,
+/// the uncertain points read their outside off what the lines along their normals meet, and a
+/// minimum cut of those readings against the votes turns such regions back.
 
 #include "onering/analysis/point_analysis.hpp"
 #include "onering/core/point_set.hpp"
@@ -41,6 +44,22 @@ struct OrientationParams {
   /// A component whose oriented soup's signed volume is below this fraction of the sum of its
   /// triangles' absolute contributions has no decided outside (a flat or open sheet): flagged.
   double min_volume_ratio = 0.05;
+  /// Visibility (docs/reconstruction.md, "Visibility"): a point whose confidence is below
+  /// visibility_max_confidence looks along both directions of its normal, from visibility_start
+  /// to visibility_reach of its ring spacings in steps of visibility_step; the line meets a point
+  /// when one lies within visibility_radius spacings of a step. When exactly one side meets a
+  /// point, the other is read as the outside, and the reading is a vote of visibility_weight (on
+  /// the scale of an edge's vote) in a minimum cut with the edge votes, which can turn over a
+  /// whole region. 0 turns the step off.
+  double visibility_weight = 0.1;
+  /// Every point's price for turning over in that cut, so that a region without readings (most
+  /// of a thick part) is not the cheap side of a border.
+  double visibility_anchor = 0.003;
+  double visibility_max_confidence = 0.5;
+  double visibility_start = 1.5;
+  double visibility_reach = 6.0;
+  double visibility_step = 1.0;
+  double visibility_radius = 0.75;
   /// Components with fewer points (stray points and clusters, e.g. points without a valid
   /// one-ring that no other ring takes in) are oriented as a block by their nearest points of the
   /// large components. Such a point is flagged unless its nearest large-component point is within
@@ -61,6 +80,8 @@ struct OrientationResult {
   std::size_t small_components = 0;      ///< the others (isolated points, stray clusters): flagged
   std::size_t flipped_components = 0;    ///< turned over by the outward test
   std::size_t ambiguous_components = 0;  ///< whose outward test could not decide (open, flat)
+  std::size_t visibility_readings = 0;   ///< points whose line along the normal met a wall on one side only
+  std::size_t visibility_turned = 0;     ///< points the visibility cut turned over
   double seconds = 0;                    ///< time of the orientation itself
 };
 
