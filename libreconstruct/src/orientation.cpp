@@ -280,11 +280,15 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       if (ahead != behind) outward[i] = ahead ? -1 : 1;
     });
     r.visibility_readings = static_cast<std::size_t>(std::count_if(outward.begin(), outward.end(), [](std::int8_t o) { return o != 0; }));
-    detail::MinCut cut(n);
-    bool any = false;
+    // Only a reading against a point's sign can turn anything over: without one the cut is
+    // empty, and the graph is not built.
+    auto reading = [&](std::uint32_t i) {
+      return large[comp.label[i]] ? outward[i] * sign[i] * (flip[comp.label[i]] ? -1 : 1) : 0;
+    };
+    const bool any = std::any_of(seeds.begin(), seeds.end(), [&](std::uint32_t i) { return reading(i) < 0; });
+    detail::MinCut cut(any ? n : 0);
     for (const std::uint32_t i : seeds) {
-      const std::size_t c = comp.label[i];
-      if (!large[c]) continue;
+      if (!any || !large[comp.label[i]]) continue;
       for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
         const std::uint32_t j = g.targets[e];
         if (j > i) cut.add_edge(i, j, std::max(0.0, vote[e] * sign[i] * sign[j]));
@@ -292,10 +296,9 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       // Every point holds to its sign a little, so that a region with no readings (most of a
       // thick part) is not the cheap side to turn over.
       cut.add_source(i, p.visibility_anchor);
-      const int keep = outward[i] * sign[i] * (flip[c] ? -1 : 1);
+      const int keep = reading(i);
       if (keep > 0) cut.add_source(i, p.visibility_weight);
       if (keep < 0) cut.add_sink(i, p.visibility_weight);
-      any = any || keep != 0;
     }
     if (any) {
       cut.solve();
