@@ -257,6 +257,13 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   }
   for (std::size_t c = 0; c < comp.count; ++c) r.ambiguous_components += ambiguous[c];
 
+  // 5. Visibility: on parts thinner than a few spacings the one-rings reach across, the votes
+  // agree with a whole side turned over, and no local sweep can turn it back (docs/
+  // reconstruction.md, "Visibility"). A point looks along both directions of its normal: the
+  // outside is the side where the line stays clear of points while the other side meets the
+  // opposite wall. These readings are of the outside, so they come after the outward test has
+  // fixed each component's sign; they join the votes in one minimum cut, which turns over whole
+  // regions where their readings outweigh the agreement along their border.
   if (p.visibility_weight > 0 && !seeds.empty()) {
     const KnnIndex all(pos);
     const int steps = p.visibility_step > 0 && p.visibility_reach >= p.visibility_start
