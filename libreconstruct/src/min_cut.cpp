@@ -153,14 +153,9 @@ void MinCut::adopt() {
       stamp_[z] = time_;
       continue;
     }
-    if (t == kSourceTree && terminal_[z] > kEps) {
-      parent_[z] = kTerminal;
-      continue;
-    }
-    if (t == kSinkTree && terminal_[z] < -kEps) {
-      parent_[z] = kTerminal;
-      continue;
-    }
+    // An orphan has no terminal to fall back on: a node with a terminal price is a root from the
+    // start, and becomes an orphan only when augment() has used that price up.
+    ONERING_ASSERT(terminal_[z] == 0);
     for (std::size_t e = offsets_[z]; e < offsets_[z + 1]; ++e) {
       const std::uint32_t w = arcs_[e].to;
       if (tree_[w] != t) continue;
@@ -211,9 +206,9 @@ double MinCut::solve() {
     }
     // Growth: the first arc from u's tree into the other one, adding free nodes on the way.
     std::size_t meet = kNone;
+    const bool source = tree_[u] == kSourceTree;
     for (std::size_t e = offsets_[u]; e < offsets_[u + 1]; ++e) {
       const std::uint32_t v = arcs_[e].to;
-      const bool source = tree_[u] == kSourceTree;
       if (!((source ? arcs_[e].residual : arcs_[mate_[e]].residual) > kEps)) continue;
       if (tree_[v] == kFree) {
         tree_[v] = tree_[u];

@@ -157,7 +157,6 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     for (const std::uint32_t j : ring) s += (pos[j] - pos[i]).norm();
     return ring.empty() ? 0.0 : s / static_cast<double>(ring.size());
   };
-  std::vector<std::int8_t> outward(n, 0);  // +1: +n_i is the clear side, -1: -n_i is
 
   // 4. Outward, per component.
   OrientationResult r;
@@ -264,6 +263,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   // opposite wall. These readings are of the outside, so they come after the outward test has
   // fixed each component's sign; they join the votes in one minimum cut, which turns over whole
   // regions where their readings outweigh the agreement along their border.
+  std::vector<std::int8_t> outward(n, 0);  // +1: +n_i is the clear side, -1: -n_i is
   if (p.visibility_weight > 0 && !seeds.empty()) {
     const KnnIndex all(pos);
     const int steps = p.visibility_step > 0 && p.visibility_reach >= p.visibility_start
@@ -286,28 +286,26 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       const bool ahead = meets(1.0), behind = meets(-1.0);
       if (ahead != behind) outward[i] = ahead ? -1 : 1;
     });
-    r.visibility_readings = static_cast<std::size_t>(std::count_if(outward.begin(), outward.end(), [](std::int8_t o) { return o != 0; }));
     // Only a reading against a point's sign can turn anything over: without one the cut is
     // empty, and the graph is not built.
     auto reading = [&](std::uint32_t i) {
       return large[comp.label[i]] ? outward[i] * sign[i] * (flip[comp.label[i]] ? -1 : 1) : 0;
     };
-    const bool any = std::any_of(seeds.begin(), seeds.end(), [&](std::uint32_t i) { return reading(i) < 0; });
-    detail::MinCut cut(any ? n : 0);
-    for (const std::uint32_t i : seeds) {
-      if (!any || !large[comp.label[i]]) continue;
-      for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
-        const std::uint32_t j = g.targets[e];
-        if (j > i) cut.add_edge(i, j, std::max(0.0, vote[e] * sign[i] * sign[j]));
+    if (std::any_of(seeds.begin(), seeds.end(), [&](std::uint32_t i) { return reading(i) < 0; })) {
+      detail::MinCut cut(n);
+      for (const std::uint32_t i : seeds) {
+        if (!large[comp.label[i]]) continue;
+        for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+          const std::uint32_t j = g.targets[e];
+          if (j > i) cut.add_edge(i, j, std::max(0.0, vote[e] * sign[i] * sign[j]));
+        }
+        // Every point holds to its sign a little, so that a region with no readings (most of a
+        // thick part) is not the cheap side to turn over.
+        cut.add_source(i, p.visibility_anchor);
+        const int keep = reading(i);
+        if (keep > 0) cut.add_source(i, p.visibility_weight);
+        if (keep < 0) cut.add_sink(i, p.visibility_weight);
       }
-      // Every point holds to its sign a little, so that a region with no readings (most of a
-      // thick part) is not the cheap side to turn over.
-      cut.add_source(i, p.visibility_anchor);
-      const int keep = reading(i);
-      if (keep > 0) cut.add_source(i, p.visibility_weight);
-      if (keep < 0) cut.add_sink(i, p.visibility_weight);
-    }
-    if (any) {
       cut.solve();
       // Which way a whole component faces is the outward test's to say: a cut that would turn
       // most of one over is not taken there.

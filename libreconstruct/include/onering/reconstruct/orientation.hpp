@@ -80,7 +80,6 @@ struct OrientationResult {
   std::size_t small_components = 0;      ///< the others (isolated points, stray clusters): flagged
   std::size_t flipped_components = 0;    ///< turned over by the outward test
   std::size_t ambiguous_components = 0;  ///< whose outward test could not decide (open, flat)
-  std::size_t visibility_readings = 0;   ///< points whose line along the normal met a wall on one side only
   std::size_t visibility_turned = 0;     ///< points the visibility cut turned over
   double seconds = 0;                    ///< time of the orientation itself
 };
