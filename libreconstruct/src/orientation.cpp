@@ -151,11 +151,17 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     if (flips == 0) break;
   }
 
+  // A point's spacing: the mean length of its ring's edges. A point without a ring of its own
+  // (collinear neighbours, as along a contour slice) may still lie in others' rings; then its
+  // graph edges stand in, so that it has a scale (0 only for an isolated point).
   auto spacing = [&](std::uint32_t i) {
     double s = 0;
     const auto ring = a.rings.ring(i);
     for (const std::uint32_t j : ring) s += (pos[j] - pos[i]).norm();
-    return ring.empty() ? 0.0 : s / static_cast<double>(ring.size());
+    if (!ring.empty()) return s / static_cast<double>(ring.size());
+    const std::size_t edges = g.offsets[i + 1] - g.offsets[i];
+    for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) s += (pos[g.targets[e]] - pos[i]).norm();
+    return edges == 0 ? 0.0 : s / static_cast<double>(edges);
   };
 
   // 4. Outward, per component.

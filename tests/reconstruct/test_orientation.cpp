@@ -239,6 +239,38 @@ TEST(Orientation, StrayPointsFollowTheirNearestLargeComponentOrAreFlagged) {
   for (const Eigen::Vector3d& n : r.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-9);
 }
 
+TEST(Orientation, AStrayBesideARinglessPointOfALargeComponentIsNotFlagged) {
+  // Along a straight stretch of a contour slice a point's neighbours are collinear and it has no
+  // ring; some such points still lie in other points' rings and so in a large component. A stray
+  // next to one, as near as that point's nearest graph neighbour and with an agreeing normal, is
+  // oriented with confidence: the ringless point's graph edges give the scale.
+  const evaluation::MeshCase c = outward_case("fandisk.off", evaluation::MeshVariant::Contour, 8000);
+  const PointAnalysis a = analyze(c.points);
+  const OrientationParams params;
+  const OrientationResult r = orient_normals(c.points, a, params);
+  const NeighbourhoodGraph g = neighbourhood_graph(a);
+  const Components comp = connected_components(g, a);
+  std::vector<std::size_t> size(comp.count, 0);
+  for (const std::uint32_t l : comp.label) ++size[l];
+  const auto& pos = c.points.positions;
+  std::size_t cases = 0;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    if (size[comp.label[i]] >= params.min_component || !a.is_distinct(i)) continue;
+    std::size_t w = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < c.points.size(); ++j)
+      if (size[comp.label[j]] >= params.min_component && a.is_distinct(j) && (pos[j] - pos[i]).squaredNorm() < best)
+        best = (pos[j] - pos[i]).squaredNorm(), w = j;
+    if (!a.rings.ring(w).empty() || r.normals[i].dot(r.normals[w]) < params.stray_agreement) continue;
+    double edge = std::numeric_limits<double>::infinity();
+    for (std::size_t e = g.offsets[w]; e < g.offsets[w + 1]; ++e) edge = std::min(edge, (pos[g.targets[e]] - pos[w]).norm());
+    if (std::sqrt(best) > edge) continue;
+    ++cases;
+    EXPECT_TRUE(r.confident[i]) << "stray " << i << " beside ringless " << w;
+  }
+  EXPECT_GT(cases, 0u);
+}
+
 TEST(Orientation, ApplyingItReversesTheRingsOfFlippedPoints) {
   PointSet ps;
   std::vector<Eigen::Vector3d> truth;
