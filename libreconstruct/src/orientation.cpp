@@ -279,6 +279,9 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     parallel_for(seeds.size(), rays, [&](std::size_t s, int) {
       const std::uint32_t i = seeds[s];
       if (a.confidence[i] >= p.visibility_max_confidence) return;
+      // A point without a ring has a fallback normal, too rough to look along (on the cow two such
+      // points read against their right sign and were flagged).
+      if (a.rings.ring(i).empty()) return;
       const double h = spacing(i);
       if (!(h > 0)) return;
       const double r2 = p.visibility_radius * p.visibility_radius * h * h;
