@@ -349,6 +349,8 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   std::optional<KnnIndex> index;
   if (!anchors.empty()) index.emplace(anchor_pos);
   std::vector<std::uint32_t> nearest;
+  std::vector<std::uint32_t> strays;   // distinct points of small components that agree with their nearest anchor
+  std::vector<double> stray_reach_of;  // each one's reach, by its own and that anchor's scale
   for (std::size_t c = 0; c < comp.count; ++c) {
     if (large[c]) continue;
     double agree = 0;
@@ -365,8 +367,48 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       if (!index) continue;
       const std::uint32_t w = anchors[nearest[k]];
       const double reach = p.stray_reach * std::max(spacing(v), spacing(w));
-      if (r.normals[v].dot(r.normals[w]) >= p.stray_agreement && (pos[v] - pos[w]).norm() <= reach)
-        r.confident[v] = 1;
+      const bool agrees = r.normals[v].dot(r.normals[w]) >= p.stray_agreement;
+      if (agrees && (pos[v] - pos[w]).norm() <= reach) r.confident[v] = 1;
+      if (agrees) {
+        strays.push_back(v);
+        stray_reach_of.push_back(reach);
+      }
+    }
+  }
+  // Chains of strays, as along a straight stretch of a contour slice where no point has a ring: a
+  // stray whose nearest large-component point agrees with it but lies beyond its reach is
+  // confident when a confidently oriented stray lies within the reach, their normals agreeing as
+  // closely. The closure does not depend on the order in which it is taken.
+  if (!strays.empty()) {
+    std::vector<Eigen::Vector3d> stray_pos;
+    stray_pos.reserve(strays.size());
+    for (const std::uint32_t v : strays) stray_pos.push_back(pos[v]);
+    const KnnIndex near(stray_pos);
+    const std::size_t m = std::min<std::size_t>(p.stray_chain_neighbours, strays.size() - 1);
+    // Each stray's chain neighbours: the nearest strays within its reach, found once.
+    std::vector<std::uint32_t> links(strays.size() * m, 0), idx(m);
+    std::vector<std::size_t> count(strays.size(), 0);
+    std::vector<double> d2(m);
+    for (std::size_t s = 0; s < strays.size() && m > 0; ++s) {
+      if (r.confident[strays[s]]) continue;
+      const std::size_t found = near.neighbours_of(static_cast<std::uint32_t>(s), m, idx.data(), d2.data());
+      for (std::size_t q = 0; q < found && d2[q] <= stray_reach_of[s] * stray_reach_of[s]; ++q)
+        links[s * m + count[s]++] = strays[idx[q]];
+    }
+    for (bool grew = m > 0; grew;) {
+      grew = false;
+      for (std::size_t s = 0; s < strays.size(); ++s) {
+        const std::uint32_t v = strays[s];
+        if (r.confident[v]) continue;
+        for (std::size_t q = 0; q < count[s]; ++q) {
+          const std::uint32_t u = links[s * m + q];
+          if (r.confident[u] && r.normals[v].dot(r.normals[u]) >= p.stray_agreement) {
+            r.confident[v] = 1;
+            grew = true;
+            break;
+          }
+        }
+      }
     }
   }
   // A point whose oriented neighbours vote against it is a local conflict: flagged.

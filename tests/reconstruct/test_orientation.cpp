@@ -271,6 +271,36 @@ TEST(Orientation, AStrayBesideARinglessPointOfALargeComponentIsNotFlagged) {
   EXPECT_GT(cases, 0u);
 }
 
+TEST(Orientation, AChainOfStraysAlongASliceIsOrientedWithConfidence) {
+  // Along a straight stretch of a contour slice no point has a ring, and a run of strays can lie
+  // farther from the nearest large component than the reach. Each is oriented by that component
+  // and, where their normals agree, confident by the chain of its neighbours: few strays whose
+  // nearest large-component point agrees with them stay flagged.
+  const evaluation::MeshCase c = outward_case("fandisk.off", evaluation::MeshVariant::Contour, 20000);
+  const PointAnalysis a = analyze(c.points);
+  const OrientationParams params;
+  const OrientationResult r = orient_normals(c.points, a, params);
+  const NeighbourhoodGraph g = neighbourhood_graph(a);
+  const Components comp = connected_components(g, a);
+  std::vector<std::size_t> size(comp.count, 0);
+  for (const std::uint32_t l : comp.label) ++size[l];
+  const auto& pos = c.points.positions;
+  std::size_t agreeing = 0, flagged = 0;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    if (size[comp.label[i]] >= params.min_component || !a.is_distinct(i)) continue;
+    std::size_t w = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < c.points.size(); ++j)
+      if (size[comp.label[j]] >= params.min_component && a.is_distinct(j) && (pos[j] - pos[i]).squaredNorm() < best)
+        best = (pos[j] - pos[i]).squaredNorm(), w = j;
+    if (r.normals[i].dot(r.normals[w]) < params.stray_agreement) continue;
+    ++agreeing;
+    flagged += !r.confident[i];
+  }
+  EXPECT_GT(agreeing, 100u);
+  EXPECT_LE(flagged, agreeing / 10) << agreeing << " strays agree with their nearest large-component point";
+}
+
 TEST(Orientation, ApplyingItReversesTheRingsOfFlippedPoints) {
   PointSet ps;
   std::vector<Eigen::Vector3d> truth;
