@@ -10,6 +10,7 @@
 #include "onering/reconstruct/orientation.hpp"
 
 #include <optional>
+#include <string>
 
 namespace onering::cli {
 
@@ -32,5 +33,8 @@ void print_analysis_summary(const PointAnalysis& a, const AnalysisReport& report
 
 /// "N points could not be oriented with confidence" and the components, on stdout.
 void print_orientation_summary(const OrientationResult& o);
+
+/// The same as a JSON object, for the --report files of the commands that orient.
+std::string orientation_json(const OrientationResult& o);
 
 }  // namespace onering::cli

@@ -80,7 +80,7 @@ int run_repair(const RepairOptions& o) {
          << ", \"offset\": " << r.offset << ", \"spacing\": " << r.spacing << ", \"attempts\": " << r.attempts
          << ", \"leaked\": " << (r.leaked ? "true" : "false") << ", \"outward\": " << (r.outward ? "true" : "false")
          << ", \"volume\": " << r.volume << ", \"soup_volume\": " << r.soup_volume << ", \"wrap_seconds\": " << r.seconds
-         << ", \"seconds\": " << seconds_since(start) << "}\n";
+         << ", \"orientation\": " << orientation_json(*in.orientation) << ", \"seconds\": " << seconds_since(start) << "}\n";
     write_text_atomically(o.report, json.str());
   }
   if (!o.in.common.quiet) std::fputs(summary.c_str(), stdout);

@@ -71,7 +71,8 @@ TEST(ReconstructCli, WritesAClosedMeshItsSphereAndAReport) {
   const std::string json = test::read_file(dir / "r.json");
   for (const char* key : {"\"vertices\": 3000", "\"euler_characteristic\": 2", "\"boundary_edges\": 0",
                           "\"non_manifold_edges\": 0", "\"faces_against_analysis_normals\"", "\"edge_length_over_spacing\"",
-                          "\"seconds\"", "\"analysis_s\""})
+                          "\"seconds\"", "\"analysis_s\"", "\"orientation\": {\"components\": 1,",
+                          "\"turned_outward\"", "\"visibility_turned\"", "\"unoriented\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
 }
 
@@ -153,6 +154,26 @@ TEST(BenchReconstructCli, ScoresTimesAndReportsClaims) {
   EXPECT_EQ(test::csv_fields(tl[0]).size(), 16u);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "claims.csv"));
 }
+
+#ifdef ONERING_TEST_WITH_REPAIR
+// `repair` on the same kind of cloud: a watertight genus-0 mesh, and a report that says so and
+// how the orientation went (one component, nothing flagged on a clean sphere).
+TEST(RepairCli, WritesAWatertightMeshAndAReportWithTheOrientation) {
+  test::TempDir dir;
+  write_xyz(dir / "in.xyz", sphere_cloud(3000, 6));
+  const test::CliRun r = run("repair " + (dir / "in.xyz").string() + " -o " + (dir / "out.off").string() + " --report " +
+                             (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const TriangleSoup mesh = io::read_mesh(dir / "out.off");
+  const SoupTopology t = soup_topology(mesh);
+  EXPECT_GT(mesh.faces.size(), 0u);
+  EXPECT_EQ(t.boundary_edges + t.non_manifold_edges + t.inconsistent_edges, 0u);
+  const std::string json = test::read_file(dir / "r.json");
+  for (const char* key : {"\"watertight\": true", "\"genus\": 0", "\"outward\": true",
+                          "\"orientation\": {\"components\": 1,", "\"unoriented\": 0,"})
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+}
+#endif
 
 }  // namespace
 }  // namespace onering
