@@ -26,6 +26,7 @@ onering_add_library(onering_analysis analysis
   src/method/misfit_fallback.cpp
   src/method/noise_refit.cpp
   src/method/gap_jet.cpp
+  src/method/slice_normal.cpp
   src/analyze.cpp
   src/io/analysis_io.cpp
 )

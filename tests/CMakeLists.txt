@@ -24,6 +24,7 @@ add_executable(onering_tests
   analysis/test_features.cpp
   analysis/test_noise_refit.cpp  # issue 12
   analysis/test_gap_jet.cpp
+  analysis/test_slice_normal.cpp
   analysis/test_misfit_fallback.cpp  # issue 13, claim (d)
   analysis/test_face_points.cpp  # issue 13, claim (d)
   # evaluation: synthetic suite, baselines, sweeps, mesh cases, metrics, the real-data claim

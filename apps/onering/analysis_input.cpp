@@ -63,6 +63,9 @@ void print_analysis_summary(const PointAnalysis& result, const AnalysisReport& r
   }
   if (report.gap_jets > 0)
     std::printf("gaps: %zu distinct points whose one-ring kept a gap took a jet's normal\n", report.gap_jets);
+  if (report.slice_normals > 0)
+    std::printf("slices: %zu distinct points on one slice's curve took the normal across the slices\n",
+                report.slice_normals);
 }
 
 void print_orientation_summary(const OrientationResult& o) {

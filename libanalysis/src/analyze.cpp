@@ -5,6 +5,7 @@
 
 #include "method/gap_jet.hpp"
 #include "method/noise_refit.hpp"
+#include "method/slice_normal.hpp"
 #include "method/search_state.hpp"
 #include "onering/core/parallel_for.hpp"
 #include "onering/core/rng.hpp"
@@ -114,6 +115,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::vector<std::uint8_t> ring_len(m, 0);
   std::vector<float> gate_raw(params.noise_refit ? m : 0, 0.0f);
   std::vector<std::uint8_t> gap(params.gap_jet_k > 0 ? m : 0, 0);  // the ring kept a gap after the retries
+  std::vector<std::uint8_t> one_slice(params.slice_search_k > 0 ? m : 0, 0);  // its k nearest in its normal's plane
   const auto gate_k = static_cast<std::size_t>(params.noise_gate_k);
   auto gate_value = [&](std::size_t i, ThreadState& ts, std::size_t found) {
     if (found < gate_k) return;
@@ -160,6 +162,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     if (!gap.empty())
       gap[i] = ts.search.final_gap && r.status == PointStatus::Ok &&
                (is_smooth(r.shape) || r.shape == ShapeClass::Boundary);
+    if (!one_slice.empty()) one_slice[i] = method::on_one_slice(merge.unique[i], ts.positions, r.normal, params);
     u.normals[i] = r.normal;
     u.shape[i] = r.shape;
     u.feature_size[i] = r.feature_size;
@@ -204,8 +207,23 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     std::vector<std::uint32_t> gapped;
     for (std::size_t i = 0; i < m; ++i)
       if (gap[i]) gapped.push_back(static_cast<std::uint32_t>(i));
-    gap_jets = method::fit_gap_jets(index, merge.unique, gapped, u.normals, params, part_of(control, 1.0, 1.0))
-                   .size();
+    for (const std::uint32_t i : method::fit_gap_jets(index, merge.unique, gapped, u.normals, params,
+                                                      part_of(control, 1.0, 1.0))) {
+      ++gap_jets;
+      if (!one_slice.empty()) one_slice[i] = 0;
+    }
+  }
+
+  // Normals across contour slices: where the search could only see one slice's curve (and no
+  // jet has replaced its normal since).
+  std::size_t slice_normals = 0;
+  if (!one_slice.empty()) {
+    for (const std::uint32_t i : noise.refitted) one_slice[i] = 0;
+    std::vector<std::uint32_t> candidates;
+    for (std::size_t i = 0; i < m; ++i)
+      if (one_slice[i]) candidates.push_back(static_cast<std::uint32_t>(i));
+    slice_normals =
+        method::fit_slice_normals(index, merge.unique, candidates, u.normals, params, part_of(control, 1.0, 1.0)).size();
   }
 
   // Scatter to input order; duplicates share their representative's result.
@@ -235,6 +253,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     report->times = {};
     for (const auto& s : state) report->times += s->times;
     report->gap_jets = gap_jets;
+    report->slice_normals = slice_normals;
     report->noise_refitted = noise.refitted.size();
     report->noise_scale_k = noise.scale_k;
     report->noise_gate_median = noise.gate_median;

@@ -60,6 +60,13 @@ void AnalysisParams::validate() const {
   require(gap_jet_max_residual >= 0, "gap_jet_max_residual", ">= 0");
   require(gap_jet_max_offset >= 0, "gap_jet_max_offset", ">= 0");
   require(gap_jet_min_conditioning >= 0 && gap_jet_min_conditioning <= 1, "gap_jet_min_conditioning", "in [0, 1]");
+  require(slice_search_k == 0 || (slice_search_k >= 2 && slice_search_k <= 10000), "slice_search_k", "0 or in [2, 10000]");
+  require(slice_plane_tolerance >= 0, "slice_plane_tolerance", ">= 0");
+  require(slice_line_k >= 2 && slice_line_k <= 255, "slice_line_k", "in [2, 255]");
+  require(slice_line_spread >= 0 && slice_line_spread <= 1, "slice_line_spread", "in [0, 1]");
+  require(slice_lift >= 0, "slice_lift", ">= 0");
+  require(slice_side_agreement >= -1 && slice_side_agreement <= 1, "slice_side_agreement", "in [-1, 1]");
+  require(slice_max_along >= 0 && slice_max_along <= 1, "slice_max_along", "in [0, 1]");
   require(retry_min_spread >= 0 && retry_min_spread <= 1, "retry_min_spread", "in [0, 1]");
   require(noise_gate_k >= 7 && noise_gate_k <= 255, "noise_gate_k", "in [7, 255]");
   require(noise_gate_region >= 0 && noise_gate_region <= 1000, "noise_gate_region", "in [0, 1000]");

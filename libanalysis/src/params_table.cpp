@@ -237,6 +237,22 @@ const std::vector<Field>& fields() {
       real_field("gap_jet_min_conditioning", "-",
                  "... and the jet's normal equations (unit diagonal) have no eigenvalue below this",
                  &AnalysisParams::gap_jet_min_conditioning),
+      int_field("slice_search_k", "-",
+                "a point on one contour slice's curve (its k nearest coplanar, its nearest on a line) takes the "
+                "normal of the strip to the nearest points of the slices on both sides, searched among this many "
+                "nearest (0: off)",
+                &AnalysisParams::slice_search_k),
+      real_field("slice_plane_tolerance", "-", "... coplanar: every one within this x their spacing of the plane",
+                 &AnalysisParams::slice_plane_tolerance),
+      int_field("slice_line_k", "-", "... on a line: this many nearest", &AnalysisParams::slice_line_k),
+      real_field("slice_line_spread", "-", "... whose second principal variance is below this x the first",
+                 &AnalysisParams::slice_line_spread),
+      real_field("slice_lift", "-", "... another slice's point: farther than this x the spacing from the plane",
+                 &AnalysisParams::slice_lift),
+      real_field("slice_side_agreement", "-", "... where the two sides' strip normals have at least this dot",
+                 &AnalysisParams::slice_side_agreement),
+      real_field("slice_max_along", "-", "... a side's step counts when its part along the curve is at most this x its length",
+                 &AnalysisParams::slice_max_along),
       bool_field("noise_refit", "-",
                  "refit noisy points' normals by a jet over a larger neighbourhood, then their smooth shapes "
                  "(true/false)",

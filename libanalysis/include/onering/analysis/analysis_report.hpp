@@ -35,6 +35,9 @@ struct AnalysisReport {
   /// Distinct points whose one-ring kept a gap after the retries and whose normal is a jet's over
   /// gap_jet_k neighbours (params gap_jet_*).
   std::size_t gap_jets = 0;
+  /// Distinct points on one contour slice's curve that took the normal across the slices
+  /// (docs/decisions.md, "Normals across slices").
+  std::size_t slice_normals = 0;
 };
 
 }  // namespace onering

@@ -218,6 +218,24 @@ struct AnalysisParams {
   /// slice, whose normal is then the slicing plane's).
   double gap_jet_min_conditioning = 0.001;
 
+  // --- Normals across slices (not in the paper: docs/decisions.md, "Normals across slices") ------
+  /// A point whose k nearest lie in the plane of its normal (all within slice_plane_tolerance of
+  /// their spacing: exactly, as on one contour slice) and whose slice_line_k nearest run along a
+  /// line (second principal variance below slice_line_spread of the first) has the slicing
+  /// plane's normal, not the surface's. Among its slice_search_k nearest, the nearest point on
+  /// each side of the plane (farther than slice_lift spacings from it) spans with the line a strip
+  /// of the surface; where the two strips' normals agree to slice_side_agreement (a dot product)
+  /// the point takes their mean. analyze() only; slice_search_k = 0 turns it off.
+  int slice_search_k = 200;
+  double slice_plane_tolerance = 1e-6;
+  int slice_line_k = 6;
+  double slice_line_spread = 0.05;
+  double slice_lift = 0.5;
+  double slice_side_agreement = 0.94;
+  /// A side's point counts only when the step to it runs across the curve: its component along
+  /// the curve's tangent at most slice_max_along of its length.
+  double slice_max_along = 0.5;
+
   // --- Confidence (docs/decisions.md, "Confidence") ---------------------------------------------
   /// confidence = exp(-e_s / confidence_noise_scale - e_p / confidence_ring_scale)
   double confidence_noise_scale = 0.1;

@@ -1,0 +1,137 @@
+// Normals across contour slices (params slice_*): a point whose neighbourhood is one slice's
+// curve has the slicing plane's normal from the search; where the slices on both sides are near
+// and agree, the strip between them gives the surface's.
+
+#include "onering/analysis/analyze.hpp"
+#include "onering/core/error.hpp"
+#include "onering/evaluation/mesh_cases.hpp"
+#include "onering/evaluation/reference_surface.hpp"
+
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+namespace onering {
+namespace {
+
+evaluation::MeshCase contour_case(const std::string& mesh, std::size_t n, double ratio, std::uint64_t seed = 5) {
+  const ReferenceSurface m = read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / mesh);
+  evaluation::MeshCaseParams p;
+  p.n = n;
+  p.seed = seed;
+  p.contour_ratio = ratio;
+  return evaluation::make_mesh_case(m, evaluation::MeshVariant::Contour, p);
+}
+
+double rms_deg(const PointAnalysis& a, const std::vector<Eigen::Vector3d>& truth) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double e = test::unoriented_angle_deg(a.normals[i], truth[i]);
+    s += e * e;
+  }
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
+AnalysisParams without_slice_normals() {
+  AnalysisParams p;
+  p.slice_search_k = 0;
+  return p;
+}
+
+TEST(SliceNormal, ASlicedSphereGetsTheNormalsOfTheStripsBetweenItsSlices) {
+  // Slices 16 spacings apart: at mid-latitudes the neighbours of a point are its own circle.
+  const evaluation::MeshCase c = contour_case("sphere.off", 12000, 16);
+  AnalysisReport report;
+  const PointAnalysis with = analyze(c.points, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(c.points, without_slice_normals());
+  const double e_with = rms_deg(with, c.truth), e_without = rms_deg(without, c.truth);
+  // Measured: 25.75 -> 6.33 degrees, 2 828 of the 11 970 points.
+  EXPECT_GT(report.slice_normals, c.points.size() / 20);
+  EXPECT_LT(e_with, 0.4 * e_without) << "RMS with " << e_with << ", without " << e_without;
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    if (with.normals[i] == without.normals[i]) continue;
+    ++changed;
+    // Same side, same ring and shape: only the normal is the strip's, and it is the surface's.
+    EXPECT_GE(with.normals[i].dot(without.normals[i]), 0.0) << "point " << i;
+    EXPECT_EQ(with.shape[i], without.shape[i]) << "point " << i;
+    EXPECT_LT(test::unoriented_angle_deg(with.normals[i], c.truth[i]), 15.0) << "point " << i;
+  }
+  EXPECT_EQ(changed, report.slice_normals);
+  EXPECT_EQ(with.rings.indices, without.rings.indices);
+}
+
+TEST(SliceNormal, UniformSamplesAndFlatGridsAreLeftAlone) {
+  // A uniform sample is never coplanar to 1e-6 of its spacing; a flat grid is, but its
+  // neighbours fill the plane, and its plane's normal is the surface's.
+  PointSet sphere;
+  sphere.positions = test::sphere_points(4000, 1.0, 11);
+  PointSet grid;
+  for (int x = 0; x < 60; ++x)
+    for (int y = 0; y < 60; ++y) grid.positions.emplace_back(0.01 * x, 0.01 * y, 0.25);
+  for (const PointSet* ps : {&sphere, &grid}) {
+    AnalysisReport report;
+    const PointAnalysis with = analyze(*ps, AnalysisParams{}, {}, &report);
+    EXPECT_EQ(report.slice_normals, 0u);
+    EXPECT_EQ(with.normals, analyze(*ps, without_slice_normals()).normals);
+  }
+}
+
+TEST(SliceNormal, OneSliceAloneHasNoStripAndKeepsItsNormal) {
+  // One closed curve in a plane and nothing else: no slice on either side to take a strip to.
+  PointSet ps;
+  for (int i = 0; i < 600; ++i) {
+    const double t = 2 * std::numbers::pi * i / 600.0;
+    ps.positions.emplace_back(std::cos(t) + 0.3 * std::cos(3 * t), std::sin(t), 0.5);
+  }
+  AnalysisReport report;
+  const PointAnalysis a = analyze(ps, AnalysisParams{}, {}, &report);
+  EXPECT_EQ(report.slice_normals, 0u);
+  for (const Eigen::Vector3d& n : a.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-9);
+}
+
+TEST(SliceNormal, SameNormalsOnOneAndTwoThreads) {
+  const evaluation::MeshCase c = contour_case("sphere.off", 6000, 16);
+  RunControl one, two;
+  one.threads = 1;
+  two.threads = 2;
+  AnalysisReport report;
+  const PointAnalysis a = analyze(c.points, AnalysisParams{}, one, &report);
+  const PointAnalysis b = analyze(c.points, AnalysisParams{}, two);
+  EXPECT_GT(report.slice_normals, 0u);
+  EXPECT_EQ(a.normals, b.normals);
+}
+
+TEST(SliceNormal, ParametersAreCheckedAndSettable) {
+  AnalysisParams p;
+  set_param(p, "slice_search_k", "50");
+  set_param(p, "slice_side_agreement", "0.9");
+  set_param(p, "slice_line_k", "8");
+  EXPECT_EQ(p.slice_search_k, 50);
+  EXPECT_DOUBLE_EQ(p.slice_side_agreement, 0.9);
+  EXPECT_EQ(p.slice_line_k, 8);
+  EXPECT_NO_THROW(p.validate());
+  p.slice_search_k = 1;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.slice_search_k = 0;
+  EXPECT_NO_THROW(p.validate());
+  p.slice_line_spread = 2;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.slice_line_spread = 0.05;
+  p.slice_plane_tolerance = -1;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.slice_plane_tolerance = 1e-6;
+  p.slice_lift = std::nan("");
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.slice_lift = 0.5;
+  p.slice_max_along = 1.5;
+  EXPECT_THROW(p.validate(), ParameterError);
+}
+
+}  // namespace
+}  // namespace onering
