@@ -50,7 +50,7 @@ TEST(SliceNormal, ASlicedSphereGetsTheNormalsOfTheStripsBetweenItsSlices) {
   const PointAnalysis with = analyze(c.points, AnalysisParams{}, {}, &report);
   const PointAnalysis without = analyze(c.points, without_slice_normals());
   const double e_with = rms_deg(with, c.truth), e_without = rms_deg(without, c.truth);
-  // Measured: 25.75 -> 6.33 degrees, 2 828 of the 11 970 points.
+  // Measured: 25.75 -> 6.34 degrees, 2 828 of the 11 970 points.
   EXPECT_GT(report.slice_normals, c.points.size() / 20);
   EXPECT_LT(e_with, 0.4 * e_without) << "RMS with " << e_with << ", without " << e_without;
   std::size_t changed = 0;

@@ -228,7 +228,7 @@ struct AnalysisParams {
   /// the point takes their mean. analyze() only; slice_search_k = 0 turns it off.
   int slice_search_k = 200;
   double slice_plane_tolerance = 1e-6;
-  int slice_line_k = 6;
+  int slice_line_k = 10;
   double slice_line_spread = 0.05;
   double slice_lift = 0.5;
   double slice_side_agreement = 0.94;
