@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -64,6 +66,24 @@ TEST(SliceNormal, ASlicedSphereGetsTheNormalsOfTheStripsBetweenItsSlices) {
   }
   EXPECT_EQ(changed, report.slice_normals);
   EXPECT_EQ(with.rings.indices, without.rings.indices);
+}
+
+TEST(SliceNormal, ObliqueSlicesStoredInSinglePrecisionStillCount) {
+  // Slicing planes that are not axis-aligned, with coordinates rounded to float (a PLY of
+  // floats): a slice is then coplanar only to about 1e-5 of the spacing, not exactly.
+  const evaluation::MeshCase c = contour_case("sphere.off", 12000, 16);
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
+  PointSet rotated;
+  std::vector<Eigen::Vector3d> truth;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    rotated.positions.push_back((r * c.points.positions[i]).cast<float>().cast<double>());
+    truth.push_back(r * c.truth[i]);
+  }
+  AnalysisReport report;
+  const PointAnalysis with = analyze(rotated, AnalysisParams{}, {}, &report);
+  const double e_with = rms_deg(with, truth), e_without = rms_deg(analyze(rotated, without_slice_normals()), truth);
+  EXPECT_GT(report.slice_normals, c.points.size() / 20);
+  EXPECT_LT(e_with, 0.5 * e_without) << "RMS with " << e_with << ", without " << e_without;
 }
 
 TEST(SliceNormal, UniformSamplesAndFlatGridsAreLeftAlone) {

@@ -227,7 +227,7 @@ struct AnalysisParams {
   /// of the surface; where the two strips' normals agree to slice_side_agreement (a dot product)
   /// the point takes their mean. analyze() only; slice_search_k = 0 turns it off.
   int slice_search_k = 200;
-  double slice_plane_tolerance = 1e-6;
+  double slice_plane_tolerance = 1e-4;
   int slice_line_k = 10;
   double slice_line_spread = 0.05;
   double slice_lift = 0.5;
