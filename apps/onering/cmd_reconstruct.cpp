@@ -49,7 +49,7 @@ int run_reconstruct(const ReconstructOptions& o) {
     write_text_atomically(o.report, embedding_json(s.report, fmt("\"read_s\": %.4f, \"analysis_s\": %.4f, \"orientation_s\": %.4f, "
                                                                  "\"command_s\": %.4f, \"orientation\": %s",
                                                                  in.read_seconds, in.analysis_seconds,
-                                                                 in.orientation ? in.orientation->seconds : 0.0, total,
+                                                                 in.orientation->seconds, total,
                                                                  orientation_json(*in.orientation).c_str())));
   if (o.in.common.quiet) return kOk;
   std::printf("wrote the mesh to %s", o.output.string().c_str());

@@ -279,7 +279,8 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     parallel_for(seeds.size(), rays, [&](std::size_t s, int) {
       const std::uint32_t i = seeds[s];
       if (a.confidence[i] >= p.visibility_max_confidence) return;
-      // A point without a ring has a fallback normal, too rough to look along (on the cow two such
+      // A point without a ring of its own has a normal from a fallback (or from the slices around
+      // it), not from a ring of its neighbours: too rough to look along (on the cow two such
       // points read against their right sign and were flagged).
       if (a.rings.ring(i).empty()) return;
       const double h = spacing(i);
@@ -375,43 +376,8 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       }
     }
   }
-  // Chains of strays, as along a straight stretch of a contour slice where no point has a ring: a
-  // stray whose nearest large-component point agrees with it but lies beyond its reach is
-  // confident when a confidently oriented stray lies within the reach, their normals agreeing as
-  // closely. The closure does not depend on the order in which it is taken.
-  if (!strays.empty()) {
-    std::vector<Eigen::Vector3d> stray_pos;
-    stray_pos.reserve(strays.size());
-    for (const std::uint32_t v : strays) stray_pos.push_back(pos[v]);
-    const KnnIndex near(stray_pos);
-    const std::size_t m = std::min<std::size_t>(p.stray_chain_neighbours, strays.size() - 1);
-    // Each stray's chain neighbours: the nearest strays within its reach, found once.
-    std::vector<std::uint32_t> links(strays.size() * m, 0), idx(m);
-    std::vector<std::size_t> count(strays.size(), 0);
-    std::vector<double> d2(m);
-    for (std::size_t s = 0; s < strays.size() && m > 0; ++s) {
-      if (r.confident[strays[s]]) continue;
-      const std::size_t found = near.neighbours_of(static_cast<std::uint32_t>(s), m, idx.data(), d2.data());
-      for (std::size_t q = 0; q < found && d2[q] <= stray_reach_of[s] * stray_reach_of[s]; ++q)
-        links[s * m + count[s]++] = strays[idx[q]];
-    }
-    for (bool grew = m > 0; grew;) {
-      grew = false;
-      for (std::size_t s = 0; s < strays.size(); ++s) {
-        const std::uint32_t v = strays[s];
-        if (r.confident[v]) continue;
-        for (std::size_t q = 0; q < count[s]; ++q) {
-          const std::uint32_t u = links[s * m + q];
-          if (r.confident[u] && r.normals[v].dot(r.normals[u]) >= p.stray_agreement) {
-            r.confident[v] = 1;
-            grew = true;
-            break;
-          }
-        }
-      }
-    }
-  }
   // A point whose oriented neighbours vote against it is a local conflict: flagged.
+  std::vector<std::uint8_t> conflict(n, 0);
   for (const std::uint32_t v : seeds) {
     double sum = 0, total = 0;
     for (std::size_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
@@ -425,7 +391,51 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       sum += p.visibility_weight * outward[v] * (r.normals[v].dot(a.normals[v]) > 0 ? 1.0 : -1.0);
       total += p.visibility_weight;
     }
-    if (total > 0 && sum < p.min_agreement * total) r.confident[v] = 0;
+    if (total > 0 && sum < p.min_agreement * total) {
+      r.confident[v] = 0;
+      conflict[v] = 1;
+    }
+  }
+  // Chains of strays, as along a straight stretch of a contour slice where no point has a ring: a
+  // stray whose nearest large-component point agrees with it but lies beyond its reach is
+  // confident when a confidently oriented stray lies within the reach, their normals agreeing as
+  // closely. After the conflict test, so that a flagged stray neither joins a chain nor starts one.
+  // A worklist from the confident strays: each stray is reached once per link, in any order.
+  if (!strays.empty()) {
+    std::vector<Eigen::Vector3d> stray_pos;
+    stray_pos.reserve(strays.size());
+    for (const std::uint32_t v : strays) stray_pos.push_back(pos[v]);
+    const KnnIndex near(stray_pos);
+    const std::size_t m = std::min<std::size_t>(p.stray_chain_neighbours, strays.size() - 1);
+    // Reverse links: for each stray u, the strays that have u among their nearest within their reach.
+    std::vector<std::uint32_t> idx(m), offsets(strays.size() + 1, 0), followers;
+    std::vector<double> d2(m);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> link;  // (u's slot, follower's slot)
+    for (std::size_t s = 0; s < strays.size() && m > 0; ++s) {
+      if (r.confident[strays[s]] || conflict[strays[s]]) continue;
+      const std::size_t found = near.neighbours_of(static_cast<std::uint32_t>(s), m, idx.data(), d2.data());
+      for (std::size_t q = 0; q < found && d2[q] <= stray_reach_of[s] * stray_reach_of[s]; ++q)
+        link.emplace_back(idx[q], static_cast<std::uint32_t>(s));
+    }
+    for (const auto& [u, f] : link) ++offsets[u + 1];
+    for (std::size_t s = 0; s < strays.size(); ++s) offsets[s + 1] += offsets[s];
+    followers.resize(link.size());
+    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (const auto& [u, f] : link) followers[fill[u]++] = f;
+    std::vector<std::uint32_t> work;
+    for (std::size_t s = 0; s < strays.size(); ++s)
+      if (r.confident[strays[s]]) work.push_back(static_cast<std::uint32_t>(s));
+    while (!work.empty()) {
+      const std::uint32_t u = work.back();
+      work.pop_back();
+      for (std::uint32_t k = offsets[u]; k < offsets[u + 1]; ++k) {
+        const std::uint32_t f = followers[k];
+        const std::uint32_t v = strays[f];
+        if (r.confident[v] || r.normals[v].dot(r.normals[strays[u]]) < p.stray_agreement) continue;
+        r.confident[v] = 1;
+        work.push_back(f);
+      }
+    }
   }
   for (std::size_t i = 0; i < n; ++i)
     if (!a.is_distinct(i)) {

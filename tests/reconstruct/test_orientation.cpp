@@ -213,7 +213,7 @@ TEST(Orientation, StrayPointsFollowTheirNearestLargeComponentOrAreFlagged) {
   const NeighbourhoodGraph g = neighbourhood_graph(a);
   const Components comp = connected_components(g, a);
   std::vector<std::size_t> size(comp.count, 0);
-  for (const std::uint32_t l : comp.label) ++size[l];
+  for (std::size_t i = 0; i < comp.label.size(); ++i) size[comp.label[i]] += a.is_distinct(i);  // as the orientation counts
   std::size_t stray = 0, flagged = 0;
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     if (size[comp.label[i]] >= params.min_component || !a.is_distinct(i)) continue;
@@ -251,7 +251,7 @@ TEST(Orientation, AStrayBesideARinglessPointOfALargeComponentIsNotFlagged) {
   const NeighbourhoodGraph g = neighbourhood_graph(a);
   const Components comp = connected_components(g, a);
   std::vector<std::size_t> size(comp.count, 0);
-  for (const std::uint32_t l : comp.label) ++size[l];
+  for (std::size_t i = 0; i < comp.label.size(); ++i) size[comp.label[i]] += a.is_distinct(i);  // as the orientation counts
   const auto& pos = c.points.positions;
   std::size_t cases = 0;
   for (std::size_t i = 0; i < c.points.size(); ++i) {
@@ -283,7 +283,7 @@ TEST(Orientation, AChainOfStraysAlongASliceIsOrientedWithConfidence) {
   const NeighbourhoodGraph g = neighbourhood_graph(a);
   const Components comp = connected_components(g, a);
   std::vector<std::size_t> size(comp.count, 0);
-  for (const std::uint32_t l : comp.label) ++size[l];
+  for (std::size_t i = 0; i < comp.label.size(); ++i) size[comp.label[i]] += a.is_distinct(i);  // as the orientation counts
   const auto& pos = c.points.positions;
   std::size_t agreeing = 0, flagged = 0;
   for (std::size_t i = 0; i < c.points.size(); ++i) {

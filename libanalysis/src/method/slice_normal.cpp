@@ -15,6 +15,9 @@ namespace onering::method {
 
 namespace {
 
+// The scale of the tests: the mean distance of a point's six nearest.
+constexpr std::size_t kSpacingNeighbours = 6;
+
 struct SliceBuffers {
   std::vector<std::uint32_t> idx;
   std::vector<double> d2;
@@ -24,7 +27,7 @@ struct SliceBuffers {
 
 // The mean distance of the six nearest (or fewer), the scale of the tests.
 double spacing_of(std::span<const double> d2) {
-  const std::size_t c = std::min<std::size_t>(d2.size(), 6);
+  const std::size_t c = std::min(d2.size(), kSpacingNeighbours);
   double s = 0;
   for (std::size_t j = 0; j < c; ++j) s += std::sqrt(d2[j]);
   return c == 0 ? 0.0 : s / static_cast<double>(c);
@@ -55,14 +58,15 @@ bool on_one_slice(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> nea
   const std::size_t c = std::min<std::size_t>(nearest.size(), static_cast<std::size_t>(p.k));
   if (c < 3) return false;
   double spacing = 0;
-  for (std::size_t j = 0; j < std::min<std::size_t>(c, 6); ++j) spacing += (nearest[j] - d).norm();
-  spacing /= static_cast<double>(std::min<std::size_t>(c, 6));
+  const std::size_t sc = std::min(c, kSpacingNeighbours);
+  for (std::size_t j = 0; j < sc; ++j) spacing += (nearest[j] - d).norm();
+  spacing /= static_cast<double>(sc);
   if (!(spacing > 0)) return false;
   const double tolerance = p.slice_plane_tolerance * spacing;
   for (std::size_t j = 0; j < c; ++j)
     if (!(std::abs((nearest[j] - d).dot(n)) <= tolerance)) return false;
   Eigen::Vector3d tangent;
-  return line_through(d, nearest, std::min<std::size_t>(static_cast<std::size_t>(p.slice_line_k), c), p, tangent);
+  return line_through(d, nearest, static_cast<std::size_t>(p.slice_line_k), p, tangent);
 }
 
 std::vector<std::uint32_t> fit_slice_normals(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
@@ -110,6 +114,8 @@ std::vector<std::uint32_t> fit_slice_normals(const KnnIndex& index, std::span<co
       have[sd] = true;
     }
     if (!have[0] || !have[1] || !(side[0].dot(side[1]) >= p.slice_side_agreement)) return;
+    // On the side of the old normal, about which the ring winds counter-clockwise (on a steep
+    // strip m . n is small and the side is a convention, as it is for every normal here).
     Eigen::Vector3d m = (side[0] + side[1]).normalized();
     if (m.dot(n) < 0) m = -m;
     slice_normal[s] = m;

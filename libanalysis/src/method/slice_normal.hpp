@@ -1,8 +1,10 @@
 #pragma once
 // Normals across contour slices (not in the paper; docs/decisions.md, "Normals across slices").
 // Where a surface crosses a slicing plane steeply, a point's nearest neighbours all lie on its
-// own slice's curve: they are exactly coplanar, the one-ring lies in the slicing plane, and the
-// search returns the plane's normal, which is the sampling's, not the surface's (on 20 000 of
+// own slice's curve: they are coplanar (exactly, or to the rounding of the coordinates), the
+// one-ring lies in the slicing plane, and the search returns the plane's normal (or, where the
+// stretch is exactly straight and the point Degenerate, any normal of the line), which is the
+// sampling's, not the surface's (on 20 000 of
 // the cow's contour points, 447 such points were 29 degrees off at the median). The surface's
 // normal is perpendicular to the curve's tangent and to the step across to the slices on either
 // side: where both steps run across the curve and their strips agree, they give it.

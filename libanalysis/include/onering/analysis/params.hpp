@@ -220,7 +220,7 @@ struct AnalysisParams {
 
   // --- Normals across slices (not in the paper: docs/decisions.md, "Normals across slices") ------
   /// A point whose k nearest lie in the plane of its normal (all within slice_plane_tolerance of
-  /// their spacing: exactly, as on one contour slice) and whose slice_line_k nearest run along a
+  /// their spacing: as on one contour slice, exactly or to the coordinates' rounding) and whose slice_line_k nearest run along a
   /// line (second principal variance below slice_line_spread of the first) has the slicing
   /// plane's normal, not the surface's. Among its slice_search_k nearest, the nearest point on
   /// each side of the plane (farther than slice_lift spacings from it) spans with the line a strip

@@ -67,9 +67,11 @@ struct OrientationParams {
   std::size_t min_component = 20;
   double stray_reach = 3.0;
   double stray_agreement = 0.9;
-  /// A stray not confident by its nearest large component's point is by a confident stray among
-  /// its stray_chain_neighbours nearest strays, under the same two tests (chains of strays along a
-  /// contour slice's straight stretch).
+  /// A stray that agrees with its nearest large-component point but lies beyond the reach is
+  /// confident by a confident stray among its stray_chain_neighbours nearest strays, under the
+  /// same two tests (chains of strays along a contour slice's straight stretch). A stray that
+  /// disagrees with its nearest large-component point, or that the conflict test flags, is never
+  /// chained.
   std::size_t stray_chain_neighbours = 8;
   /// A point is flagged as not confidently oriented when the weighted vote of its neighbours for
   /// its final sign is below this fraction of their total weight (a local conflict).
