@@ -7,6 +7,7 @@
 #include "onering/evaluation/mesh_cases.hpp"
 #include "onering/evaluation/reference_surface.hpp"
 
+#include "contour_cases.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -18,23 +19,8 @@
 namespace onering {
 namespace {
 
-evaluation::MeshCase contour_case(const std::string& mesh, std::size_t n, double ratio) {
-  const ReferenceSurface m = read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / mesh);
-  evaluation::MeshCaseParams p;
-  p.n = n;
-  p.seed = 5;
-  p.contour_ratio = ratio;
-  return evaluation::make_mesh_case(m, evaluation::MeshVariant::Contour, p);
-}
-
-double rms_deg(const PointAnalysis& a, const evaluation::MeshCase& c) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = test::unoriented_angle_deg(a.normals[i], c.truth[i]);
-    s += e * e;
-  }
-  return std::sqrt(s / static_cast<double>(a.size()));
-}
+using test::contour_case;
+using test::rms_deg;
 
 AnalysisParams without_gap_jets() {
   AnalysisParams p;
@@ -47,7 +33,7 @@ TEST(GapJet, WideContourGapsOnASmoothSurfaceGetBetterNormals) {
   AnalysisReport report;
   const PointAnalysis with = analyze(c.points, AnalysisParams{}, {}, &report);
   const PointAnalysis without = analyze(c.points, without_gap_jets());
-  const double e_with = rms_deg(with, c), e_without = rms_deg(without, c);
+  const double e_with = rms_deg(with, c.truth), e_without = rms_deg(without, c.truth);
   // Measured: 21.7 -> 11.2 degrees, 1 448 of the 11 993 points.
   EXPECT_GT(report.gap_jets, c.points.size() / 50) << "points whose ring kept a gap";
   EXPECT_LT(e_with, 0.6 * e_without) << "RMS with " << e_with << ", without " << e_without;
@@ -68,8 +54,9 @@ TEST(GapJet, CreasesKeepTheSearchsNormal) {
   const evaluation::MeshCase c = contour_case("fandisk.off", 8000, 8);
   AnalysisParams any;
   any.gap_jet_max_residual = 1e9;
-  const double e_default = rms_deg(analyze(c.points), c), e_without = rms_deg(analyze(c.points, without_gap_jets()), c),
-               e_any = rms_deg(analyze(c.points, any), c);
+  const double e_default = rms_deg(analyze(c.points), c.truth),
+               e_without = rms_deg(analyze(c.points, without_gap_jets()), c.truth),
+               e_any = rms_deg(analyze(c.points, any), c.truth);
   // Measured: default 15.78, without 15.78, with the residual test off 17.12 degrees.
   EXPECT_LE(e_default, 1.01 * e_without) << "default " << e_default << ", without " << e_without;
   EXPECT_GT(e_any, e_default + 0.5) << "residual test off " << e_any << ", default " << e_default;

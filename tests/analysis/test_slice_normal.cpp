@@ -7,6 +7,7 @@
 #include "onering/evaluation/mesh_cases.hpp"
 #include "onering/evaluation/reference_surface.hpp"
 
+#include "contour_cases.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -21,23 +22,8 @@
 namespace onering {
 namespace {
 
-evaluation::MeshCase contour_case(const std::string& mesh, std::size_t n, double ratio, std::uint64_t seed = 5) {
-  const ReferenceSurface m = read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / mesh);
-  evaluation::MeshCaseParams p;
-  p.n = n;
-  p.seed = seed;
-  p.contour_ratio = ratio;
-  return evaluation::make_mesh_case(m, evaluation::MeshVariant::Contour, p);
-}
-
-double rms_deg(const PointAnalysis& a, const std::vector<Eigen::Vector3d>& truth) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = test::unoriented_angle_deg(a.normals[i], truth[i]);
-    s += e * e;
-  }
-  return std::sqrt(s / static_cast<double>(a.size()));
-}
+using test::contour_case;
+using test::rms_deg;
 
 AnalysisParams without_slice_normals() {
   AnalysisParams p;

@@ -60,6 +60,30 @@ void add_sphere(PointSet& ps, std::vector<Eigen::Vector3d>& truth, std::size_t n
   }
 }
 
+// The strays of an orientation: the distinct points of components under min_component (their
+// distinct points counted as the orientation counts them), each with its nearest distinct point
+// of a large component, by brute force.
+struct Stray {
+  std::size_t point = 0, nearest = 0;
+  double distance = 0;
+};
+std::vector<Stray> strays_of(const PointSet& ps, const PointAnalysis& a, const Components& comp,
+                             std::size_t min_component) {
+  std::vector<std::size_t> size(comp.count, 0);
+  for (std::size_t i = 0; i < comp.label.size(); ++i) size[comp.label[i]] += a.is_distinct(i);
+  const auto& pos = ps.positions;
+  std::vector<Stray> out;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (size[comp.label[i]] >= min_component || !a.is_distinct(i)) continue;
+    Stray s{i, 0, std::numeric_limits<double>::infinity()};
+    for (std::size_t j = 0; j < ps.size(); ++j)
+      if (size[comp.label[j]] >= min_component && a.is_distinct(j) && (pos[j] - pos[i]).norm() < s.distance)
+        s.distance = (pos[j] - pos[i]).norm(), s.nearest = j;
+    out.push_back(s);
+  }
+  return out;
+}
+
 TEST(Orientation, FandiskUniformAndContourSamplesPointOutward) {
   for (const auto v : {evaluation::MeshVariant::Uniform, evaluation::MeshVariant::Contour}) {
     const evaluation::MeshCase c = outward_case("fandisk.off", v, 20000);
@@ -212,24 +236,14 @@ TEST(Orientation, StrayPointsFollowTheirNearestLargeComponentOrAreFlagged) {
   const OrientationResult r = orient_normals(c.points, a, params);
   const NeighbourhoodGraph g = neighbourhood_graph(a);
   const Components comp = connected_components(g, a);
-  std::vector<std::size_t> size(comp.count, 0);
-  for (std::size_t i = 0; i < comp.label.size(); ++i) size[comp.label[i]] += a.is_distinct(i);  // as the orientation counts
   std::size_t stray = 0, flagged = 0;
-  for (std::size_t i = 0; i < c.points.size(); ++i) {
-    if (size[comp.label[i]] >= params.min_component || !a.is_distinct(i)) continue;
+  for (const Stray& st : strays_of(c.points, a, comp, params.min_component)) {
     ++stray;
-    if (!r.confident[i]) {
+    if (!r.confident[st.point]) {
       ++flagged;
       continue;
     }
-    std::size_t nearest = 0;  // brute force over the large components' points
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < c.points.size(); ++j)
-      if (size[comp.label[j]] >= params.min_component && a.is_distinct(j)) {
-        const double d = (c.points.positions[j] - c.points.positions[i]).squaredNorm();
-        if (d < best) best = d, nearest = j;
-      }
-    EXPECT_GE(r.normals[i].dot(r.normals[nearest]), params.stray_agreement) << i;
+    EXPECT_GE(r.normals[st.point].dot(r.normals[st.nearest]), params.stray_agreement) << st.point;
   }
   EXPECT_GT(stray, 0u);
   EXPECT_EQ(r.small_components + r.components, comp.count);
@@ -250,23 +264,16 @@ TEST(Orientation, AStrayBesideARinglessPointOfALargeComponentIsNotFlagged) {
   const OrientationResult r = orient_normals(c.points, a, params);
   const NeighbourhoodGraph g = neighbourhood_graph(a);
   const Components comp = connected_components(g, a);
-  std::vector<std::size_t> size(comp.count, 0);
-  for (std::size_t i = 0; i < comp.label.size(); ++i) size[comp.label[i]] += a.is_distinct(i);  // as the orientation counts
   const auto& pos = c.points.positions;
   std::size_t cases = 0;
-  for (std::size_t i = 0; i < c.points.size(); ++i) {
-    if (size[comp.label[i]] >= params.min_component || !a.is_distinct(i)) continue;
-    std::size_t w = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < c.points.size(); ++j)
-      if (size[comp.label[j]] >= params.min_component && a.is_distinct(j) && (pos[j] - pos[i]).squaredNorm() < best)
-        best = (pos[j] - pos[i]).squaredNorm(), w = j;
-    if (!a.rings.ring(w).empty() || r.normals[i].dot(r.normals[w]) < params.stray_agreement) continue;
+  for (const Stray& st : strays_of(c.points, a, comp, params.min_component)) {
+    const std::size_t w = st.nearest;
+    if (!a.rings.ring(w).empty() || r.normals[st.point].dot(r.normals[w]) < params.stray_agreement) continue;
     double edge = std::numeric_limits<double>::infinity();
     for (std::size_t e = g.offsets[w]; e < g.offsets[w + 1]; ++e) edge = std::min(edge, (pos[g.targets[e]] - pos[w]).norm());
-    if (std::sqrt(best) > edge) continue;
+    if (st.distance > edge) continue;
     ++cases;
-    EXPECT_TRUE(r.confident[i]) << "stray " << i << " beside ringless " << w;
+    EXPECT_TRUE(r.confident[st.point]) << "stray " << st.point << " beside ringless " << w;
   }
   EXPECT_GT(cases, 0u);
 }
@@ -280,22 +287,12 @@ TEST(Orientation, AChainOfStraysAlongASliceIsOrientedWithConfidence) {
   const PointAnalysis a = analyze(c.points);
   const OrientationParams params;
   const OrientationResult r = orient_normals(c.points, a, params);
-  const NeighbourhoodGraph g = neighbourhood_graph(a);
-  const Components comp = connected_components(g, a);
-  std::vector<std::size_t> size(comp.count, 0);
-  for (std::size_t i = 0; i < comp.label.size(); ++i) size[comp.label[i]] += a.is_distinct(i);  // as the orientation counts
-  const auto& pos = c.points.positions;
+  const Components comp = connected_components(neighbourhood_graph(a), a);
   std::size_t agreeing = 0, flagged = 0;
-  for (std::size_t i = 0; i < c.points.size(); ++i) {
-    if (size[comp.label[i]] >= params.min_component || !a.is_distinct(i)) continue;
-    std::size_t w = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < c.points.size(); ++j)
-      if (size[comp.label[j]] >= params.min_component && a.is_distinct(j) && (pos[j] - pos[i]).squaredNorm() < best)
-        best = (pos[j] - pos[i]).squaredNorm(), w = j;
-    if (r.normals[i].dot(r.normals[w]) < params.stray_agreement) continue;
+  for (const Stray& st : strays_of(c.points, a, comp, params.min_component)) {
+    if (r.normals[st.point].dot(r.normals[st.nearest]) < params.stray_agreement) continue;
     ++agreeing;
-    flagged += !r.confident[i];
+    flagged += !r.confident[st.point];
   }
   EXPECT_GT(agreeing, 100u);
   EXPECT_LE(flagged, agreeing / 10) << agreeing << " strays agree with their nearest large-component point";
