@@ -407,29 +407,27 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     for (const std::uint32_t v : strays) stray_pos.push_back(pos[v]);
     const KnnIndex near(stray_pos);
     const std::size_t m = std::min<std::size_t>(p.stray_chain_neighbours, strays.size() - 1);
-    // Reverse links: for each stray u, the strays that have u among their nearest within their reach.
-    std::vector<std::uint32_t> idx(m), offsets(strays.size() + 1, 0), followers;
+    // Reverse links (u's slot, follower's slot): the strays that have u among their nearest
+    // within their reach, grouped by u once sorted.
+    std::vector<std::uint32_t> idx(m);
     std::vector<double> d2(m);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> link;  // (u's slot, follower's slot)
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> link;
     for (std::size_t s = 0; s < strays.size() && m > 0; ++s) {
       if (r.confident[strays[s]] || conflict[strays[s]]) continue;
       const std::size_t found = near.neighbours_of(static_cast<std::uint32_t>(s), m, idx.data(), d2.data());
       for (std::size_t q = 0; q < found && d2[q] <= stray_reach_of[s] * stray_reach_of[s]; ++q)
         link.emplace_back(idx[q], static_cast<std::uint32_t>(s));
     }
-    for (const auto& [u, f] : link) ++offsets[u + 1];
-    for (std::size_t s = 0; s < strays.size(); ++s) offsets[s + 1] += offsets[s];
-    followers.resize(link.size());
-    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-    for (const auto& [u, f] : link) followers[fill[u]++] = f;
+    std::sort(link.begin(), link.end());
     std::vector<std::uint32_t> work;
     for (std::size_t s = 0; s < strays.size(); ++s)
       if (r.confident[strays[s]]) work.push_back(static_cast<std::uint32_t>(s));
     while (!work.empty()) {
       const std::uint32_t u = work.back();
       work.pop_back();
-      for (std::uint32_t k = offsets[u]; k < offsets[u + 1]; ++k) {
-        const std::uint32_t f = followers[k];
+      for (auto it = std::lower_bound(link.begin(), link.end(), std::pair<std::uint32_t, std::uint32_t>{u, 0});
+           it != link.end() && it->first == u; ++it) {
+        const std::uint32_t f = it->second;
         const std::uint32_t v = strays[f];
         if (r.confident[v] || r.normals[v].dot(r.normals[strays[u]]) < p.stray_agreement) continue;
         r.confident[v] = 1;
