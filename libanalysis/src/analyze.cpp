@@ -29,6 +29,14 @@ StageTimes& StageTimes::operator+=(const StageTimes& o) {
 }
 
 namespace {
+// The indices of the set flags, ascending: the points a later stage takes.
+std::vector<std::uint32_t> flagged(const std::vector<std::uint8_t>& flags) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < flags.size(); ++i)
+    if (flags[i]) out.push_back(static_cast<std::uint32_t>(i));
+  return out;
+}
+
 // Per-thread state of the parallel loop: allocated once per thread, reused for every point.
 struct ThreadState {
   explicit ThreadState(const AnalysisParams& p) : search(p) {
@@ -204,10 +212,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::size_t gap_jets = 0;
   if (!gap.empty()) {
     for (const std::uint32_t i : noise.refitted) gap[i] = 0;
-    std::vector<std::uint32_t> gapped;
-    for (std::size_t i = 0; i < m; ++i)
-      if (gap[i]) gapped.push_back(static_cast<std::uint32_t>(i));
-    for (const std::uint32_t i : method::fit_gap_jets(index, merge.unique, gapped, u.normals, params,
+    for (const std::uint32_t i : method::fit_gap_jets(index, merge.unique, flagged(gap), u.normals, params,
                                                       part_of(control, 1.0, 1.0))) {
       ++gap_jets;
       if (!one_slice.empty()) one_slice[i] = 0;
@@ -219,11 +224,9 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::size_t slice_normals = 0;
   if (!one_slice.empty()) {
     for (const std::uint32_t i : noise.refitted) one_slice[i] = 0;
-    std::vector<std::uint32_t> candidates;
-    for (std::size_t i = 0; i < m; ++i)
-      if (one_slice[i]) candidates.push_back(static_cast<std::uint32_t>(i));
     slice_normals =
-        method::fit_slice_normals(index, merge.unique, candidates, u.normals, params, part_of(control, 1.0, 1.0)).size();
+        method::fit_slice_normals(index, merge.unique, flagged(one_slice), u.normals, params, part_of(control, 1.0, 1.0))
+            .size();
   }
 
   // Scatter to input order; duplicates share their representative's result.

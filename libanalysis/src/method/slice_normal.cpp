@@ -25,11 +25,11 @@ struct SliceBuffers {
   explicit SliceBuffers(std::size_t k) : idx(k), d2(k) { near.reserve(k); }
 };
 
-// The mean distance of the six nearest (or fewer), the scale of the tests.
-double spacing_of(std::span<const double> d2) {
-  const std::size_t c = std::min(d2.size(), kSpacingNeighbours);
+// The mean distance from d of its six nearest (or fewer), the scale of the tests.
+double spacing_of(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> nearest) {
+  const std::size_t c = std::min(nearest.size(), kSpacingNeighbours);
   double s = 0;
-  for (std::size_t j = 0; j < c; ++j) s += std::sqrt(d2[j]);
+  for (std::size_t j = 0; j < c; ++j) s += (nearest[j] - d).norm();
   return c == 0 ? 0.0 : s / static_cast<double>(c);
 }
 
@@ -57,10 +57,7 @@ bool on_one_slice(const Eigen::Vector3d& d, std::span<const Eigen::Vector3d> nea
   if (p.slice_search_k <= 0) return false;
   const std::size_t c = std::min<std::size_t>(nearest.size(), static_cast<std::size_t>(p.k));
   if (c < 3) return false;
-  double spacing = 0;
-  const std::size_t sc = std::min(c, kSpacingNeighbours);
-  for (std::size_t j = 0; j < sc; ++j) spacing += (nearest[j] - d).norm();
-  spacing /= static_cast<double>(sc);
+  const double spacing = spacing_of(d, nearest.first(c));
   if (!(spacing > 0)) return false;
   const double tolerance = p.slice_plane_tolerance * spacing;
   for (std::size_t j = 0; j < c; ++j)
@@ -89,11 +86,11 @@ std::vector<std::uint32_t> fit_slice_normals(const KnnIndex& index, std::span<co
     // The nearest, then the farther ones, in one query.
     const std::size_t found = index.neighbours_of(i, ks, b.idx.data(), b.d2.data());
     if (found < kl || kl < 2) return;
-    const double spacing = spacing_of(std::span<const double>(b.d2.data(), found));
+    b.near.resize(std::min(found, std::max(kl, kSpacingNeighbours)));
+    for (std::size_t j = 0; j < b.near.size(); ++j) b.near[j] = points[b.idx[j]];
+    const double spacing = spacing_of(d, b.near);
     if (!(spacing > 0)) return;
     // The nearest run along a line: the slice's curve, not a patch of a plane.
-    b.near.resize(kl);
-    for (std::size_t j = 0; j < kl; ++j) b.near[j] = points[b.idx[j]];
     Eigen::Vector3d tangent;
     if (!line_through(d, b.near, kl, p, tangent)) return;
     // The nearest point on each side of the plane: the slices above and below.
