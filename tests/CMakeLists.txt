@@ -36,6 +36,7 @@ add_executable(onering_tests
   evaluation/test_bench_claims.cpp
   evaluation/test_surface_distance.cpp
   evaluation/test_orientation_metrics.cpp
+  evaluation/test_outer_boundary.cpp
 )
 target_link_libraries(onering_tests PRIVATE onering_test_support onering::evaluation GTest::gtest_main
                       OpenMP::OpenMP_CXX onering_warnings)

@@ -46,6 +46,12 @@ std::string metrics_csv(const evaluation::NormalMetrics& m) {
              m.pct_below_097, m.pct_below_099, m.rms_deg, m.mean_deg, m.pgp5, m.pgp10, m.n_bad);
 }
 
+std::string interior_faces_text(const evaluation::OuterBoundary& outer) {
+  if (outer.interior_faces == 0) return "no face inside its solid";
+  return fmt("%zu faces inside its solid not sampled (%.2f%% of its area; %zu faces cross another)",
+             outer.interior_faces, 100 * outer.interior_area_share, outer.intersecting_faces);
+}
+
 int threads_of(const CommonOptions& c) { return c.threads > 0 ? c.threads : omp_get_max_threads(); }
 
 }  // namespace onering::cli

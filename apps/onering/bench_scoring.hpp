@@ -1,11 +1,12 @@
 #pragma once
-// What bench mesh and bench noise share: running the table-1 estimators on a point set (one
-// kNN for the baselines) and the normal metrics as CSV columns.
+// What the benches share: running the table-1 estimators on a point set (one kNN for the
+// baselines), the normal metrics as CSV columns, and how much of a truth mesh lies inside its solid.
 
 #include "commands.hpp"
 
 #include "onering/evaluation/estimators.hpp"
 #include "onering/evaluation/normal_metrics.hpp"
+#include "onering/evaluation/outer_boundary.hpp"
 
 #include <string>
 #include <vector>
@@ -33,6 +34,9 @@ inline constexpr const char* kMetricsHeader =
 
 /// The threads a command runs with (its --threads, else all cores).
 int threads_of(const CommonOptions& c);
+
+/// "no face inside its solid", or how many faces outer_boundary dropped and their share of the area.
+std::string interior_faces_text(const evaluation::OuterBoundary& outer);
 
 /// Classes with fewer scored points than this are not compared by a claim.
 inline constexpr std::size_t kMinClassPoints = 50;

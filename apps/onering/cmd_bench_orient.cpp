@@ -15,11 +15,10 @@
 #include "progress.hpp"
 
 #include "onering/analysis/analyze.hpp"
-#include "onering/core/parallel_for.hpp"
 #include "onering/evaluation/mesh_cases.hpp"
 #include "onering/evaluation/orientation_metrics.hpp"
+#include "onering/evaluation/outer_boundary.hpp"
 #include "onering/evaluation/reference_surface.hpp"
-#include "onering/evaluation/surface_distance.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
 #include "onering/reconstruct/orientation.hpp"
 
@@ -42,7 +41,6 @@ struct PeerRun {
   bool ran = false;
   std::string why;  // when it did not run
   evaluation::OrientationScore score;
-  std::size_t wrong_inside = 0;  // wrong points whose nearest mesh point lies inside the solid
   std::optional<double> orient_seconds;
 };
 
@@ -50,32 +48,9 @@ struct Row {
   std::string variant;
   std::size_t points = 0;
   evaluation::OrientationScore ours;
-  std::size_t ours_wrong_inside = 0;  // wrong points whose nearest mesh point lies inside the solid
   double analysis_seconds = 0, orient_seconds = 0;
   std::vector<PeerRun> peers;
 };
-
-// The wrong points (inward, or flagged when `confident` is given) whose nearest point of the mesh
-// lies inside the solid, where the mesh overlaps itself: they have no outward side to find.
-// Each test is a pass over the mesh's faces, so they run in parallel.
-std::size_t wrong_inside(std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3d> normals,
-                         std::span<const Eigen::Vector3d> truth, std::span<const std::uint8_t> confident,
-                         const evaluation::TriangleDistance& faces, const evaluation::InsideSolid& inside,
-                         int threads) {
-  std::vector<std::uint32_t> wrong;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (!(normals[i].dot(truth[i]) > 0 && (confident.empty() || confident[i] != 0)))
-      wrong.push_back(static_cast<std::uint32_t>(i));
-  std::vector<std::uint8_t> in(wrong.size(), 0);
-  RunControl rc;
-  rc.threads = threads;
-  parallel_for(wrong.size(), rc, [&](std::size_t s, int) {
-    std::size_t face = 0;
-    const Eigen::Vector3d on_face = faces.closest(points[wrong[s]], &face);
-    in[s] = inside(on_face, face) ? 1 : 0;
-  });
-  return static_cast<std::size_t>(std::count(in.begin(), in.end(), 1));
-}
 
 std::string share(const evaluation::OrientationScore& s) { return fmt("%.3f%%", 100 * s.outward_share()); }
 
@@ -91,8 +66,7 @@ std::filesystem::path cgal_binary(const BenchOrientOptions& o, const std::filesy
 }
 
 PeerRun run_peer(const std::string& name, const std::string& command, const std::filesystem::path& out,
-                 const std::filesystem::path& log, const evaluation::MeshCase& c, const NeighbourhoodGraph& graph,
-                 const evaluation::TriangleDistance& faces, const evaluation::InsideSolid& inside, int threads) {
+                 const std::filesystem::path& log, const evaluation::MeshCase& c, const NeighbourhoodGraph& graph) {
   const std::vector<Eigen::Vector3d>& truth = c.truth;
   PeerRun r;
   r.name = name;
@@ -110,14 +84,15 @@ PeerRun run_peer(const std::string& name, const std::string& command, const std:
   }
   r.ran = true;
   r.score = evaluation::score_orientation(n, truth, {}, graph.offsets, graph.targets);
-  r.wrong_inside = wrong_inside(c.points.positions, n, truth, {}, faces, inside, threads);
   return r;
 }
 
 }  // namespace
 
 int run_bench_orient(const BenchOrientOptions& o) {
-  const ReferenceSurface mesh = evaluation::normalised_mesh(read_reference_surface(o.mesh));
+  // Points are sampled from, and scored against, the part of the mesh that bounds its solid.
+  const evaluation::OuterBoundary outer = evaluation::outer_boundary(evaluation::normalised_mesh(read_reference_surface(o.mesh)));
+  const ReferenceSurface& mesh = outer.surface;
   make_output_dir(o.out);
   const bool outward_faces = evaluation::signed_volume(mesh) >= 0;
   const std::filesystem::path peers = o.peers.empty() ? std::filesystem::path(ONERING_SOURCE_DIR) / ".." / "shared" / "peers" : o.peers;
@@ -129,16 +104,11 @@ int run_bench_orient(const BenchOrientOptions& o) {
   const bool have_open3d = have_peers && run_logged("/usr/bin/python3 -c 'import open3d'", o.out / "open3d-check.log") == 0;
   if (!have_open3d) open3d_why = "python3-open3d not installed";
   const std::string mesh_name = o.mesh.stem().string();
-  std::printf("onering bench orient: %s (%zu faces; %s), %zu points per variant, %d thread(s); peers: %s\n",
+  std::printf("onering bench orient: %s (%zu faces; %s; %s), %zu points per variant, %d thread(s); peers: %s\n",
               o.mesh.string().c_str(), mesh.face_count(), outward_faces ? "faces outward" : "faces inward, truth flipped",
-              o.n, threads_of(o.common),
+              interior_faces_text(outer).c_str(), o.n, threads_of(o.common),
               have_peers ? peers.string().c_str() : "not found (../shared/peers); ours alone");
 
-  TriangleSoup soup;
-  soup.positions = mesh.positions;
-  soup.faces = mesh.faces;
-  const evaluation::TriangleDistance faces(soup);
-  const evaluation::InsideSolid inside(mesh);
   evaluation::MeshCaseParams cp;
   cp.n = o.n;
   cp.seed = o.seed;
@@ -166,8 +136,6 @@ int run_bench_orient(const BenchOrientOptions& o) {
     row.orient_seconds = r.seconds;
     const NeighbourhoodGraph graph = neighbourhood_graph(a);
     row.ours = evaluation::score_orientation(r.normals, c.truth, r.confident, graph.offsets, graph.targets);
-    row.ours_wrong_inside =
-        wrong_inside(c.points.positions, r.normals, c.truth, r.confident, faces, inside, threads_of(o.common));
     if (have_peers) {
       const std::filesystem::path xyz = o.out / (mesh_name + "_" + row.variant + ".xyz");
       write_vectors(xyz, c.points.positions);
@@ -180,34 +148,32 @@ int run_bench_orient(const BenchOrientOptions& o) {
         PeerRun p = run_peer("cgal_jet_mst", shell_quote(cgal.string()) + " jet " + shell_quote(xyz.string()) + " " +
                                                  shell_quote((o.out / "cgal_mst.normals").string()) + " --k " + k +
                                                  " --orient " + k,
-                             o.out / "cgal_mst.normals", o.out / "cgal_mst.log", c, graph, faces, inside,
-                             threads_of(o.common));
+                             o.out / "cgal_mst.normals", o.out / "cgal_mst.log", c, graph);
         const auto with = timing_value(o.out / "cgal_mst.log", "compute_s"), without = timing_value(plain_log, "compute_s");
         if (with && without) p.orient_seconds = *with - *without;
         row.peers.push_back(p);
       } else {
-        row.peers.push_back({"cgal_jet_mst", false, cgal_why, {}, 0, {}});
+        row.peers.push_back({"cgal_jet_mst", false, cgal_why, {}, {}});
       }
       if (have_open3d) {
         PeerRun p = run_peer("open3d", "/usr/bin/python3 " + shell_quote(o3d_script.string()) + " " +
                                            shell_quote(xyz.string()) + " " +
                                            shell_quote((o.out / "open3d.normals").string()) + " --k " + k,
-                             o.out / "open3d.normals", o.out / "open3d.log", c, graph, faces, inside,
-                             threads_of(o.common));
+                             o.out / "open3d.normals", o.out / "open3d.log", c, graph);
         p.orient_seconds = timing_value(o.out / "open3d.log", "orient_s");
         row.peers.push_back(p);
       } else {
-        row.peers.push_back({"open3d", false, open3d_why, {}, 0, {}});
+        row.peers.push_back({"open3d", false, open3d_why, {}, {}});
       }
     }
-    std::printf("  %-10s %6zu points: ours %s outward (%zu inward, %zu unoriented, %zu of these on faces inside the "
-                "solid, largest wrong region %.2f%%), orientation %.3f s after a %.2f s analysis",
+    std::printf("  %-10s %6zu points: ours %s outward (%zu inward, %zu unoriented, largest wrong region %.2f%%), "
+                "orientation %.3f s after a %.2f s analysis",
                 row.variant.c_str(), row.points, share(row.ours).c_str(), row.ours.inward, row.ours.unoriented,
-                row.ours_wrong_inside, 100 * row.ours.largest_wrong_share(), row.orient_seconds, row.analysis_seconds);
+                100 * row.ours.largest_wrong_share(), row.orient_seconds, row.analysis_seconds);
     for (const PeerRun& p : row.peers) {
       if (p.ran)
-        std::printf("; %s %s (%zu wrong on faces inside the solid, largest wrong region %.2f%%%s)", p.name.c_str(),
-                    share(p.score).c_str(), p.wrong_inside, 100 * p.score.largest_wrong_share(),
+        std::printf("; %s %s (largest wrong region %.2f%%%s)", p.name.c_str(),
+                    share(p.score).c_str(), 100 * p.score.largest_wrong_share(),
                     p.orient_seconds ? fmt(", orientation %.3f s", *p.orient_seconds).c_str() : "");
       else
         std::printf("; %s: %s", p.name.c_str(), p.why.c_str());
@@ -217,17 +183,17 @@ int run_bench_orient(const BenchOrientOptions& o) {
   }
 
   CsvFile csv(o.out / "orient.csv",
-              "mesh,variant,points,method,outward_share,inward,unoriented,wrong_on_inside_faces,largest_wrong_share,"
+              "mesh,variant,points,method,outward_share,inward,unoriented,largest_wrong_share,"
               "orient_seconds");
   std::vector<Claim> claims;
   for (const Row& r : rows) {
     csv.row(mesh_name, r.variant, r.points, "ours", fmt("%.6f", r.ours.outward_share()), r.ours.inward,
-            r.ours.unoriented, r.ours_wrong_inside, fmt("%.6f", r.ours.largest_wrong_share()),
+            r.ours.unoriented, fmt("%.6f", r.ours.largest_wrong_share()),
             fmt("%.6f", r.orient_seconds));
     for (const PeerRun& p : r.peers)
       if (p.ran)
         csv.row(mesh_name, r.variant, r.points, p.name, fmt("%.6f", p.score.outward_share()), p.score.inward,
-                p.score.unoriented, p.wrong_inside, fmt("%.6f", p.score.largest_wrong_share()),
+                p.score.unoriented, fmt("%.6f", p.score.largest_wrong_share()),
                 p.orient_seconds ? fmt("%.6f", *p.orient_seconds) : std::string());
     const double want = r.variant == "contour" ? 0.98 : r.variant == "uniform" ? 0.995 : 0.0;
     if (want > 0)

@@ -19,6 +19,7 @@
 #include "onering/core/io/mesh_io.hpp"
 #include "onering/evaluation/mesh_cases.hpp"
 #include "onering/evaluation/orientation_metrics.hpp"
+#include "onering/evaluation/outer_boundary.hpp"
 #include "onering/evaluation/reference_surface.hpp"
 #include "onering/evaluation/surface_distance.hpp"
 #include "onering/reconstruct/orientation.hpp"
@@ -46,29 +47,33 @@ constexpr std::size_t kSpeedPoints = 200000;
 constexpr double kSpeedSeconds = 60;
 
 struct Truth {
-  TriangleSoup soup;                        // normalised (diagonal 1), faces outward
-  std::vector<Eigen::Vector3d> normals;     // per face, outward
-  bool genus0 = false;                      // closed, manifold, Euler characteristic 2
-  long euler = 0;
+  TriangleSoup soup;                        // the outer boundary, normalised (diagonal 1), faces outward
+  std::vector<Eigen::Vector3d> normals;     // per face of soup, outward
+  bool genus0 = false;                      // the whole mesh is closed, manifold, Euler characteristic 2
+  long euler = 0;                           // of the whole mesh
 };
 
-Truth make_truth(const ReferenceSurface& m) {
+// Scored against the outer boundary; the whole mesh says which inputs the method must refuse.
+Truth make_truth(const ReferenceSurface& m, const ReferenceSurface& outer) {
   Truth t;
   const bool outward = evaluation::signed_volume(m) >= 0;
-  t.soup.positions = m.positions;
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    auto face = m.faces[f];
+  t.soup.positions = outer.positions;
+  for (std::size_t f = 0; f < outer.face_count(); ++f) {
+    auto face = outer.faces[f];
     if (!outward) std::swap(face[1], face[2]);
     t.soup.faces.push_back(face);
-    t.normals.push_back(outward ? m.face_normals[f] : Eigen::Vector3d(-m.face_normals[f]));
+    t.normals.push_back(outward ? outer.face_normals[f] : Eigen::Vector3d(-outer.face_normals[f]));
   }
-  const SoupTopology topo = soup_topology(t.soup);
+  TriangleSoup whole;
+  whole.positions = m.positions;
+  whole.faces = m.faces;
+  const SoupTopology topo = soup_topology(whole);
   std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
-  for (const auto& f : t.soup.faces)
+  for (const auto& f : whole.faces)
     for (int k = 0; k < 3; ++k)
       edges.insert(std::minmax(f[static_cast<std::size_t>(k)], f[static_cast<std::size_t>((k + 1) % 3)]));
-  t.euler = static_cast<long>(t.soup.positions.size() - topo.unreferenced_vertices) - static_cast<long>(edges.size()) +
-            static_cast<long>(t.soup.faces.size());
+  t.euler = static_cast<long>(whole.positions.size() - topo.unreferenced_vertices) - static_cast<long>(edges.size()) +
+            static_cast<long>(whole.faces.size());
   t.genus0 = topo.boundary_edges == 0 && topo.non_manifold_edges == 0 && topo.non_manifold_vertices == 0 && t.euler == 2;
   return t;
 }
@@ -76,7 +81,6 @@ Truth make_truth(const ReferenceSurface& m) {
 struct Scores {
   bool ok = false;  // there is a mesh to score
   std::size_t vertices = 0, faces = 0, against_truth = 0;
-  std::size_t against_inside = 0;  // of against_truth: over a part of the truth inside its solid
   SoupTopology topo;
   long euler = 0;
   evaluation::TwoWayDistance d;
@@ -88,7 +92,7 @@ struct Scores {
 };
 
 Scores score(const TriangleSoup& out, const Truth& t, const evaluation::TriangleDistance& truth_distance,
-             const evaluation::InsideSolid& inside, std::size_t samples, std::uint64_t seed) {
+             std::size_t samples, std::uint64_t seed) {
   Scores s;
   s.ok = !out.faces.empty();
   if (!s.ok) return s;
@@ -101,11 +105,8 @@ Scores score(const TriangleSoup& out, const Truth& t, const evaluation::Triangle
       edges.insert(std::minmax(f[static_cast<std::size_t>(k)], f[static_cast<std::size_t>((k + 1) % 3)]));
     const Eigen::Vector3d a = out.positions[f[0]], b = out.positions[f[1]], c = out.positions[f[2]];
     std::size_t face = 0;
-    const Eigen::Vector3d on_truth = truth_distance.closest((a + b + c) / 3, &face);
-    if ((b - a).cross(c - a).dot(t.normals[face]) < 0) {
-      ++s.against_truth;
-      s.against_inside += inside(on_truth, face);
-    }
+    (void)truth_distance.closest((a + b + c) / 3, &face);
+    if ((b - a).cross(c - a).dot(t.normals[face]) < 0) ++s.against_truth;
   }
   s.euler = static_cast<long>(s.vertices) - static_cast<long>(edges.size()) + static_cast<long>(s.faces);
   s.d = evaluation::two_way_distance(out, t.soup, samples, seed);
@@ -126,7 +127,7 @@ struct Run {
 };
 
 Run run_size(const ReferenceSurface& mesh, const Truth& truth, const evaluation::TriangleDistance& td,
-             const evaluation::InsideSolid& inside, const BenchReconstructOptions& o, std::size_t n, bool open3d,
+             const BenchReconstructOptions& o, std::size_t n, bool open3d,
              const std::filesystem::path& mesh_out) {
   evaluation::MeshCaseParams cp;
   cp.n = n;
@@ -155,7 +156,7 @@ Run run_size(const ReferenceSurface& mesh, const Truth& truth, const evaluation:
     const SphericalEmbedding s = spherical_embedding(c.points, a, {}, rc);
     r.report = s.report;
     const TriangleSoup soup = soup_from_mesh(s.mesh);
-    r.ours = score(soup, truth, td, inside, o.samples, o.seed + 2);
+    r.ours = score(soup, truth, td, o.samples, o.seed + 2);
     if (!mesh_out.empty()) io::write_mesh(mesh_out, s.mesh, true);
   } catch (const InputError& e) {
     r.refused = true;
@@ -173,7 +174,7 @@ Run run_size(const ReferenceSurface& mesh, const Truth& truth, const evaluation:
     if (code == 0 && secs && std::filesystem::exists(ply)) {
       r.o3d_ran = true;
       r.o3d_s = *secs;
-      r.o3d = score(io::read_mesh(ply), truth, td, inside, o.samples, o.seed + 2);
+      r.o3d = score(io::read_mesh(ply), truth, td, o.samples, o.seed + 2);
     }
     std::filesystem::remove(xyz);
   }
@@ -185,11 +186,11 @@ std::string pct(double fraction) { return fmt("%.4f%%", 100 * fraction); }
 void print_scores(const char* who, const Scores& s, std::size_t n) {
   std::printf("  %-16s chi %3ld, %zu boundary / %zu non-manifold edges, %zu non-manifold vertices; vertices %.2f%% of "
               "the points; to truth mean %s max %s; from truth mean %s max %s; faces against the true normal %zu "
-              "(%s; %zu of them over parts of the truth inside its solid)\n",
+              "(%s)\n",
               who, s.euler, s.topo.boundary_edges, s.topo.non_manifold_edges + s.topo.inconsistent_edges,
               s.topo.non_manifold_vertices, 100.0 * static_cast<double>(s.vertices) / static_cast<double>(n),
               pct(s.d.to_truth.mean).c_str(), pct(s.d.to_truth.max).c_str(), pct(s.d.from_truth.mean).c_str(),
-              pct(s.d.from_truth.max).c_str(), s.against_truth, pct(s.against_share()).c_str(), s.against_inside);
+              pct(s.d.from_truth.max).c_str(), s.against_truth, pct(s.against_share()).c_str());
 }
 
 void claims_for(const Run& r, const Truth& t, const std::string& name, std::vector<Claim>& claims) {
@@ -224,15 +225,17 @@ void claims_for(const Run& r, const Truth& t, const std::string& name, std::vect
 }  // namespace
 
 int run_bench_reconstruct(const BenchReconstructOptions& o) {
-  const ReferenceSurface mesh = evaluation::normalised_mesh(read_reference_surface(o.mesh));
+  const ReferenceSurface whole = evaluation::normalised_mesh(read_reference_surface(o.mesh));
+  // Points are sampled from, and scored against, the part of the mesh that bounds its solid.
+  const evaluation::OuterBoundary outer = evaluation::outer_boundary(whole);
+  const ReferenceSurface& mesh = outer.surface;
   make_output_dir(o.out);
-  const Truth truth = make_truth(mesh);
+  const Truth truth = make_truth(whole, mesh);
   const evaluation::TriangleDistance td(truth.soup);
-  const evaluation::InsideSolid inside(mesh);  // truth.soup's faces are mesh's, in the same order
   const std::string name = o.mesh.stem().string();
   const bool open3d = !o.no_open3d && run_logged("/usr/bin/python3 -c 'import open3d'", o.out / "open3d-check.log") == 0;
-  std::printf("onering bench reconstruct: %s (%s, chi %ld): %zu points scored, timing at", o.mesh.string().c_str(),
-              truth.genus0 ? "closed genus 0" : "not closed genus 0", truth.euler, o.n);
+  std::printf("onering bench reconstruct: %s (%s, chi %ld; %s): %zu points scored, timing at", o.mesh.string().c_str(),
+              truth.genus0 ? "closed genus 0" : "not closed genus 0", truth.euler, interior_faces_text(outer).c_str(), o.n);
   for (const std::size_t s : o.sizes) std::printf(" %zu", s);
   std::printf("; noise %g of the diagonal; %d thread(s), %s build; Open3D Poisson: %s\n", o.noise, threads_of(o.common),
               build_kind(), open3d ? "yes" : "no (python3-open3d not importable, or --no-open3d)");
@@ -244,7 +247,7 @@ int run_bench_reconstruct(const BenchReconstructOptions& o) {
   std::vector<Run> runs;
   for (const std::size_t n : sizes) {
     const std::filesystem::path out_mesh = n == o.n ? o.out / fmt("%s_%zu.ply", name.c_str(), n) : std::filesystem::path();
-    runs.push_back(run_size(mesh, truth, td, inside, o, n, open3d, out_mesh));
+    runs.push_back(run_size(mesh, truth, td, o, n, open3d, out_mesh));
     const Run& r = runs.back();
     std::printf("\n%zu points: analysis %.2f s, orientation %.2f s, reconstruction %.2f s, total %.2f s\n", r.n,
                 r.analysis_s, r.orientation_s, r.report.seconds.total(), r.total_s());
@@ -263,14 +266,14 @@ int run_bench_reconstruct(const BenchReconstructOptions& o) {
   CsvFile q(o.out / "quality.csv",
             "mesh,method,n,noise,refused,vertices,vertex_share,faces,boundary_edges,non_manifold_edges,"
             "non_manifold_vertices,euler,to_truth_mean,to_truth_max,from_truth_mean,from_truth_max,faces_against_truth,"
-            "faces_against_share,faces_against_over_inside_truth,seconds",
+            "faces_against_share,seconds",
             "# distances as fractions of the bounding-box diagonal, on area samples of both surfaces\n");
   auto row = [&](const Run& r, const char* method, const Scores& s, bool refused, double secs) {
     q.row(name, method, r.n, o.noise, refused ? 1 : 0, s.vertices,
           fmt("%.6f", static_cast<double>(s.vertices) / static_cast<double>(r.n)), s.faces, s.topo.boundary_edges,
           s.topo.non_manifold_edges + s.topo.inconsistent_edges, s.topo.non_manifold_vertices, s.euler,
           fmt("%.8f", s.d.to_truth.mean), fmt("%.8f", s.d.to_truth.max), fmt("%.8f", s.d.from_truth.mean),
-          fmt("%.8f", s.d.from_truth.max), s.against_truth, fmt("%.6f", s.against_share()), s.against_inside,
+          fmt("%.8f", s.d.from_truth.max), s.against_truth, fmt("%.6f", s.against_share()),
           fmt("%.3f", secs));
   };
   for (const Run& r : runs) {

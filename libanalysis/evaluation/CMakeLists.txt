@@ -7,6 +7,7 @@ onering_add_library(onering_evaluation evaluation
   src/reference_surface.cpp
   src/surface_distance.cpp
   src/orientation_metrics.cpp
+  src/outer_boundary.cpp
   src/solids.cpp
   src/synthetic_sweep.cpp
   src/exhaustive_search.cpp
