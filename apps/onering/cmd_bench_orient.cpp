@@ -91,10 +91,11 @@ PeerRun run_peer(const std::string& name, const std::string& command, const std:
 
 int run_bench_orient(const BenchOrientOptions& o) {
   // Points are sampled from, and scored against, the part of the mesh that bounds its solid.
-  const evaluation::OuterBoundary outer = evaluation::outer_boundary(evaluation::normalised_mesh(read_reference_surface(o.mesh)));
+  const ReferenceSurface whole = evaluation::normalised_mesh(read_reference_surface(o.mesh));
+  const evaluation::OuterBoundary outer = evaluation::outer_boundary(whole);
   const ReferenceSurface& mesh = outer.surface;
   make_output_dir(o.out);
-  const bool outward_faces = evaluation::signed_volume(mesh) >= 0;
+  const bool outward_faces = evaluation::signed_volume(whole) >= 0;
   const std::filesystem::path peers = o.peers.empty() ? std::filesystem::path(ONERING_SOURCE_DIR) / ".." / "shared" / "peers" : o.peers;
   std::error_code ec;
   const bool have_peers = std::filesystem::is_directory(peers, ec);

@@ -10,7 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
-#include <numbers>
+#include <utility>
 
 namespace onering::evaluation {
 namespace {
@@ -26,15 +26,17 @@ TEST(OuterBoundary, OneClosedSphereKeepsEveryFace) {
   EXPECT_EQ(b.interior_faces, 0u);
   EXPECT_EQ(b.intersecting_faces, 0u);
   EXPECT_EQ(b.surface.face_count(), s.face_count());
-  EXPECT_DOUBLE_EQ(b.interior_area_share, 0.0);
 }
 
 // Two unit spheres whose centres are 1 apart, as one mesh (the cow's tail through its rump): each
 // sphere's cap inside the other is dropped. The caps are cut by the plane x = 0.5, height 0.5,
 // area pi each, a quarter of the two spheres' 8 pi.
-TEST(OuterBoundary, TheCapsOfTwoOverlappingSpheresAreDropped) {
+void expect_caps_dropped(bool wound_inward) {
   const TriangleSoup a = sphere_mesh({0, 0, 0}, 1.0, 4), b = sphere_mesh({1, 0, 0}, 1.0, 4);
-  const ReferenceSurface s = make_reference_surface(merge_soups(a, b));
+  TriangleSoup both = merge_soups(a, b);
+  if (wound_inward)
+    for (auto& f : both.faces) std::swap(f[1], f[2]);
+  const ReferenceSurface s = make_reference_surface(both);
   const OuterBoundary out = outer_boundary(s);
   EXPECT_GT(out.intersecting_faces, 0u);
   EXPECT_NEAR(out.interior_area_share, 0.25, 0.01);
@@ -49,8 +51,14 @@ TEST(OuterBoundary, TheCapsOfTwoOverlappingSpheresAreDropped) {
     ++checked;
   }
   EXPECT_GT(checked, s.face_count() * 9 / 10);
-  EXPECT_EQ(out.surface.face_count() + out.interior_faces, s.face_count());
+  ASSERT_EQ(out.kept_faces.size(), out.surface.face_count());
+  for (std::size_t i = 0; i < out.kept_faces.size(); ++i)
+    EXPECT_TRUE(out.surface.face_normals[i].isApprox(s.face_normals[out.kept_faces[i]])) << "kept face " << i;
 }
+
+TEST(OuterBoundary, TheCapsOfTwoOverlappingSpheresAreDropped) { expect_caps_dropped(false); }
+
+TEST(OuterBoundary, FacesThatWindInwardAreHandledAlike) { expect_caps_dropped(true); }
 
 // A sphere inside another crosses nothing: it is one region, dropped whole by its vote.
 TEST(OuterBoundary, ASurfaceBuriedWithoutCrossingIsDroppedWhole) {

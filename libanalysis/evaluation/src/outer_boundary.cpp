@@ -3,6 +3,7 @@
 #include "onering/evaluation/outer_boundary.hpp"
 
 #include "onering/core/error.hpp"
+#include "onering/core/parallel_for.hpp"
 #include "onering/evaluation/orientation_metrics.hpp"
 
 #include <Eigen/Geometry>
@@ -52,13 +53,16 @@ std::vector<std::uint8_t> crossing_faces(const ReferenceSurface& m) {
   const std::size_t nf = m.face_count();
   std::vector<std::uint8_t> crossing(nf, 0);
   if (nf < 2) return crossing;
-  const double cell = 2 * m.mean_edge_length();
   std::vector<Eigen::AlignedBox3d> box(nf);
-  V3 lo = m.positions[m.faces[0][0]];
+  Eigen::AlignedBox3d all;
   for (std::size_t f = 0; f < nf; ++f) {
     for (const std::uint32_t v : m.faces[f]) box[f].extend(m.positions[v]);
-    lo = lo.cwiseMin(box[f].min());
+    all.extend(box[f]);
   }
+  const V3 lo = all.min();
+  // Twice the mean edge, but never so small that the grid has far more cells than faces (a mesh
+  // of very uneven faces would fill a cube of cells with each large one).
+  const double cell = std::max(2 * m.mean_edge_length(), all.diagonal().norm() / std::cbrt(static_cast<double>(nf)));
   auto index = [&](const V3& p) {
     return ((p - lo) / cell).array().floor().cast<std::int64_t>().matrix().eval();
   };
@@ -80,8 +84,10 @@ std::vector<std::uint8_t> crossing_faces(const ReferenceSurface& m) {
         if (key(index(box[f].intersection(box[g]).min())) != cell_key) continue;
         const auto& s = m.faces[f];
         const auto& t = m.faces[g];
+        // Shared by position, not index: an unwelded mesh's faces meet at copies of a vertex.
         bool shared = false;
-        for (const std::uint32_t u : s) shared = shared || std::find(t.begin(), t.end(), u) != t.end();
+        for (const std::uint32_t u : s)
+          for (const std::uint32_t v : t) shared = shared || m.positions[u] == m.positions[v];
         if (shared) continue;
         const std::array<V3, 3> ps{m.positions[s[0]], m.positions[s[1]], m.positions[s[2]]};
         const std::array<V3, 3> pt{m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
@@ -138,9 +144,12 @@ OuterBoundary outer_boundary(const ReferenceSurface& mesh) {
     const auto& t = mesh.faces[f];
     return inside((mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3, f);
   };
-  std::vector<std::uint8_t> interior(nf, 0), seen(nf, 0);
+  // Regions first (a face near the crossings is a region of its own), then every winding test
+  // at once, in parallel: each is a pass over all the faces.
+  std::vector<std::uint32_t> region_of(nf, 0), voters;
+  std::vector<std::uint8_t> seen(nf, 0);
   std::vector<std::uint32_t> region;
-  OuterBoundary out;
+  std::vector<std::size_t> first_voter(1, 0);
   for (std::size_t start = 0; start < nf; ++start) {
     if (seen[start]) continue;
     seen[start] = 1;
@@ -153,15 +162,26 @@ OuterBoundary outer_boundary(const ReferenceSurface& mesh) {
             region.push_back(g);
           }
     }
-    // Three faces spread over the region vote: one offset point can read inside at a sharp
+    // Three faces spread over a region vote: one offset point can read inside at a sharp
     // concave crease (InsideSolid).
     const std::size_t n = region.size();
-    const std::vector<std::size_t> voters = n >= 3 ? std::vector<std::size_t>{0, n / 2, n - 1} : std::vector<std::size_t>{0};
-    std::size_t votes = 0;
-    for (const std::size_t at : voters) votes += face_inside(region[at]) ? 1 : 0;
-    const bool in = 2 * votes > voters.size();
-    for (const std::uint32_t f : region) interior[f] = in ? 1 : 0;
+    if (n >= 3)
+      voters.insert(voters.end(), {region[0], region[n / 2], region[n - 1]});
+    else
+      voters.push_back(region[0]);
+    for (const std::uint32_t f : region) region_of[f] = static_cast<std::uint32_t>(first_voter.size() - 1);
+    first_voter.push_back(voters.size());
   }
+  std::vector<std::uint8_t> reads_inside(voters.size(), 0);
+  parallel_for(voters.size(), RunControl{}, [&](std::size_t v, int) { reads_inside[v] = face_inside(voters[v]) ? 1 : 0; }, 1);
+  std::vector<std::uint8_t> interior(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::size_t r = region_of[f], a = first_voter[r], b = first_voter[r + 1];
+    std::size_t votes = 0;
+    for (std::size_t v = a; v < b; ++v) votes += reads_inside[v];
+    interior[f] = 2 * votes > b - a ? 1 : 0;
+  }
+  OuterBoundary out;
   TriangleSoup kept;
   kept.positions = mesh.positions;
   double area = 0, dropped = 0;
@@ -177,7 +197,8 @@ OuterBoundary outer_boundary(const ReferenceSurface& mesh) {
     }
   }
   out.interior_area_share = area > 0 ? dropped / area : 0;
-  out.surface = make_reference_surface(std::move(kept));
+  // Nothing dropped: the input itself, so that the benches sample exactly the points they did.
+  out.surface = out.interior_faces == 0 ? mesh : make_reference_surface(std::move(kept));
   ONERING_ASSERT(out.surface.face_count() == out.kept_faces.size());
   return out;
 }
