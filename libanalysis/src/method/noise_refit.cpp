@@ -4,6 +4,7 @@
 
 #include "onering/analysis/local_frame.hpp"
 #include "onering/analysis/shape_models.hpp"
+#include "onering/core/error.hpp"
 #include "onering/core/parallel_for.hpp"
 
 #include <Eigen/Cholesky>
@@ -39,7 +40,7 @@ std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3
   return found;
 }
 
-JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning) {
+JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning, std::span<const double> extra) {
   JetFit out;
   const std::size_t n = pts.size();
   if (n < 7) return out;
@@ -53,26 +54,32 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditi
     if (!(r2 > 0)) return out;
     inv_r2 = 1.0 / (r2 * (1 + 1e-4));
   }
-  auto weight = [&](const Eigen::Vector3d& q) { return weighted ? 1.0 - (q - pts[0]).squaredNorm() * inv_r2 : 1.0; };
+  ONERING_ASSERT(extra.empty() || extra.size() == n);
+  auto weight_at = [&](std::size_t j) {
+    const double w = weighted ? 1.0 - (pts[j] - pts[0]).squaredNorm() * inv_r2 : 1.0;
+    return extra.empty() ? w : w * extra[j];
+  };
   double wsum = 0;
-  for (const Eigen::Vector3d& q : pts) wsum += weight(q);
+  for (std::size_t j = 0; j < n; ++j) wsum += weight_at(j);
+  if (!(wsum > 0)) return out;
   // The frame: PCA of the neighbourhood; its smallest axis is the height direction.
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& q : pts) c += weight(q) * q;
+  for (std::size_t j = 0; j < n; ++j) c += weight_at(j) * pts[j];
   c /= wsum;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& q : pts) cov.noalias() += weight(q) * (q - c) * (q - c).transpose();
+  for (std::size_t j = 0; j < n; ++j) cov.noalias() += weight_at(j) * (pts[j] - c) * (pts[j] - c).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   const Eigen::Vector3d ev = es.eigenvalues();
   // Coincident or collinear points: no surface to fit (the caller keeps its normal).
   if (!(ev[2] > 0) || !(ev[1] > 1e-12 * ev[2])) return out;
   const Eigen::Vector3d nz = es.eigenvectors().col(0), u = es.eigenvectors().col(2), v = es.eigenvectors().col(1);
+  out.plane_normal = nz;
   // Heights over the point's own position; x and y scaled to unit RMS so that the normal
   // equations are well conditioned at any coordinate scale.
   double s2 = 0;
-  for (const Eigen::Vector3d& q : pts) {
-    const Eigen::Vector3d r = q - pts[0];
-    s2 += weight(q) * (r.dot(u) * r.dot(u) + r.dot(v) * r.dot(v));
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3d r = pts[j] - pts[0];
+    s2 += weight_at(j) * (r.dot(u) * r.dot(u) + r.dot(v) * r.dot(v));
   }
   const double sc = std::sqrt(s2 / wsum);
   if (!(sc > 0)) return out;
@@ -86,10 +93,10 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditi
     a << x * x, x * y, y * y, x, y, 1.0;
     return a;
   };
-  for (const Eigen::Vector3d& q : pts) {
+  for (std::size_t j = 0; j < n; ++j) {
     double z = 0;
-    const Eigen::Matrix<double, 6, 1> a = row(q, z);
-    const double w = weight(q);
+    const Eigen::Matrix<double, 6, 1> a = row(pts[j], z);
+    const double w = weight_at(j);
     ata.noalias() += w * a * a.transpose();
     atz.noalias() += w * a * z;
   }
@@ -102,11 +109,11 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditi
   const Eigen::Matrix<double, 6, 1> coef = ata.ldlt().solve(atz);
   if (!coef.allFinite()) return out;
   double ssr = 0;
-  for (const Eigen::Vector3d& q : pts) {
+  for (std::size_t j = 0; j < n; ++j) {
     double z = 0;
-    const Eigen::Matrix<double, 6, 1> a = row(q, z);
+    const Eigen::Matrix<double, 6, 1> a = row(pts[j], z);
     const double e = z - a.dot(coef);
-    ssr += weight(q) * e * e;
+    ssr += weight_at(j) * e * e;
   }
   const Eigen::Vector3d g = nz - (coef[3] / sc) * u - (coef[4] / sc) * v;
   const double len = g.norm();

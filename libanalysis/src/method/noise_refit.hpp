@@ -24,6 +24,8 @@ namespace onering::method {
 /// A jet fit of one neighbourhood: the point and its nearest neighbours, nearest first.
 struct JetFit {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit normal of the fitted height field at the point
+  /// The normal of the fit's (weighted) PCA plane, the frame the height field is fitted in.
+  Eigen::Vector3d plane_normal = Eigen::Vector3d::UnitZ();
   double residual = 0;  ///< RMS height residual, sqrt(SSR / (n - 6)) (weighted: sqrt(WSSR / sum w * n / (n - 6)))
   bool ok = false;      ///< false for fewer than 7 points or a degenerate (collinear, coincident) set
   /// With `conditioning` asked for: the smallest eigenvalue of the fit's normal equations scaled
@@ -50,8 +52,10 @@ std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3
 
 /// Fits z = a x^2 + b xy + c y^2 + d x + e y + f in the PCA frame of `pts` (pts[0] = the point),
 /// by least squares; `weighted`: with Epanechnikov weights 1 - (d / R)^2 of the distance d to the
-/// point, R just beyond the farthest point (frame and fit both weighted).
-JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false, bool conditioning = false);
+/// point, R just beyond the farthest point (frame and fit both weighted). `extra`: empty, or one
+/// more weight per point of `pts`, multiplied in (the low-noise stage's agreement of normals).
+JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false, bool conditioning = false,
+               std::span<const double> extra = {});
 
 /// The gate statistic of one point: the jet residual over the point and its `gate_k` nearest
 /// neighbours, divided by the point spacing (the mean distance to the 6 nearest). About 0.01 on
