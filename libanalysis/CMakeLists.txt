@@ -25,6 +25,7 @@ onering_add_library(onering_analysis analysis
   src/method/adaptive_retry.cpp
   src/method/misfit_fallback.cpp
   src/method/noise_refit.cpp
+  src/method/low_noise.cpp
   src/method/gap_jet.cpp
   src/method/slice_normal.cpp
   src/analyze.cpp

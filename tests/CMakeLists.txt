@@ -22,7 +22,8 @@ add_executable(onering_tests
   analysis/test_shape_models.cpp
   analysis/test_analyze.cpp
   analysis/test_features.cpp
-  analysis/test_noise_refit.cpp  # issue 12
+  analysis/test_noise_refit.cpp
+  analysis/test_low_noise.cpp  # issue 12
   analysis/test_gap_jet.cpp
   analysis/test_slice_normal.cpp
   analysis/test_misfit_fallback.cpp  # issue 13, claim (d)

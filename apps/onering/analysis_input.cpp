@@ -61,6 +61,9 @@ void print_analysis_summary(const PointAnalysis& result, const AnalysisReport& r
     if (report.noise_up_k > 0) std::printf(", %zu of them over %d", report.noise_went_up, report.noise_up_k);
     std::printf("\n");
   }
+  if (report.low_noise_refitted > 0)
+    std::printf("slight noise: %zu distinct points refitted by fits over their agreeing neighbours (median gate %.3f)\n",
+                report.low_noise_refitted, report.low_noise_gate_median);
   if (report.gap_jets > 0)
     std::printf("gaps: %zu distinct points whose one-ring kept a gap took a jet's normal\n", report.gap_jets);
   if (report.slice_normals > 0)

@@ -4,6 +4,7 @@
 #include "onering/core/knn_index.hpp"
 
 #include "method/gap_jet.hpp"
+#include "method/low_noise.hpp"
 #include "method/noise_refit.hpp"
 #include "method/slice_normal.hpp"
 #include "method/search_state.hpp"
@@ -186,25 +187,32 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   });
 
   method::NoiseRefitReport noise;
+  method::LowNoiseReport low_noise;
+  // The smooth shapes of refitted points, at their new normals.
+  auto redecide_shapes = [&](const std::vector<std::uint32_t>& refitted, const RunControl& rc) {
+    const auto ks = std::min(static_cast<std::size_t>(params.shape_k), kn);
+    parallel_for(refitted.size(), rc, [&](std::size_t s, int thread) {
+      const std::uint32_t i = refitted[s];
+      if (!is_smooth(u.shape[i])) return;
+      ThreadState& ts = *state[static_cast<std::size_t>(thread)];
+      const std::size_t found = index.neighbours_of(i, ks, ts.idx.data(), ts.d2.data());
+      ts.positions.resize(found);
+      for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
+      ts.shape_nb.assign(merge.unique[i], ts.positions, params);
+      method::redecide_smooth_shape(ts.shape_nb, u.normals[i], params, u.shape[i], u.noise_score[i], u.feature_size[i]);
+    });
+  };
   if (params.noise_refit) {
     const double refit_start = gate_first ? analysis_end : analysis_end + 0.02;
     if (!gate_first) gated = method::gate_noisy_points(index, gate_raw, params, part_of(control, analysis_end, refit_start));
     noise = method::refit_noisy_normals(index, merge.unique, gate_raw, gated, u.normals, params,
                                         part_of(control, refit_start, 0.97));
-    // The smooth shapes of the refitted points, at their new normals.
-    if (!noise.refitted.empty()) {
-      const auto ks = std::min(static_cast<std::size_t>(params.shape_k), kn);
-      parallel_for(noise.refitted.size(), part_of(control, 0.97, 1), [&](std::size_t s, int thread) {
-        const std::uint32_t i = noise.refitted[s];
-        if (!is_smooth(u.shape[i])) return;
-        ThreadState& ts = *state[static_cast<std::size_t>(thread)];
-        const std::size_t found = index.neighbours_of(i, ks, ts.idx.data(), ts.d2.data());
-        ts.positions.resize(found);
-        for (std::size_t j = 0; j < found; ++j) ts.positions[j] = merge.unique[ts.idx[j]];
-        ts.shape_nb.assign(merge.unique[i], ts.positions, params);
-        method::redecide_smooth_shape(ts.shape_nb, u.normals[i], params, u.shape[i], u.noise_score[i],
-                                      u.feature_size[i]);
-      });
+    redecide_shapes(noise.refitted, part_of(control, 0.97, 1));
+    // Slight noise: the points the refit left (docs/decisions.md, "Slight noise").
+    {
+      low_noise = method::refit_slightly_noisy(index, merge.unique, gate_raw, gated, u.shape, u.normals, params,
+                                               part_of(control, refit_start, 0.97));
+      redecide_shapes(low_noise.refitted, part_of(control, 0.97, 1));
     }
   }
 
@@ -212,6 +220,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::size_t gap_jets = 0;
   if (!gap.empty()) {
     for (const std::uint32_t i : noise.refitted) gap[i] = 0;
+    for (const std::uint32_t i : low_noise.refitted) gap[i] = 0;
     for (const std::uint32_t i : method::fit_gap_jets(index, merge.unique, flagged(gap), u.normals, params,
                                                       part_of(control, 1.0, 1.0))) {
       ++gap_jets;
@@ -224,6 +233,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   std::size_t slice_normals = 0;
   if (!one_slice.empty()) {
     for (const std::uint32_t i : noise.refitted) one_slice[i] = 0;
+    for (const std::uint32_t i : low_noise.refitted) one_slice[i] = 0;
     slice_normals =
         method::fit_slice_normals(index, merge.unique, flagged(one_slice), u.normals, params, part_of(control, 1.0, 1.0))
             .size();
@@ -262,6 +272,10 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     report->noise_gate_median = noise.gate_median;
     report->noise_went_up = noise.went_up;
     report->noise_up_k = noise.up_k;
+    report->low_noise_gate_median = low_noise.gate_median;
+    report->low_noise_scale_ratio = low_noise.scale_ratio;
+    report->low_noise_ran = low_noise.ran;
+    report->low_noise_refitted = low_noise.refitted.size();
     report->status_count = {};
     for (PointStatus s : out.status) ++report->status_count[static_cast<std::size_t>(s)];
   }

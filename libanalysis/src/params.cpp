@@ -86,6 +86,11 @@ void AnalysisParams::validate() const {
   require(noise_up_region >= 1, "noise_up_region", ">= 1");
   require(noise_point_gate_threshold >= 0, "noise_point_gate_threshold", ">= 0");
   require(noise_point_feature_ratio >= 0, "noise_point_feature_ratio", ">= 0");
+  require(low_noise_gate_min >= 0, "low_noise_gate_min", ">= 0");
+  require(low_noise_scale_ratio > 0, "low_noise_scale_ratio", "> 0");
+  require(low_noise_k >= 7 && low_noise_k <= 1000, "low_noise_k", "in [7, 1000]");
+  require(low_noise_agreement_deg > 0 && low_noise_agreement_deg <= 90, "low_noise_agreement_deg", "in (0, 90]");
+  require(low_noise_consistency > 0, "low_noise_consistency", "> 0");
   require(confidence_noise_scale > 0, "confidence_noise_scale", "> 0");
   require(confidence_ring_scale > 0, "confidence_ring_scale", "> 0");
 }

@@ -32,6 +32,13 @@ struct AnalysisReport {
   double noise_gate_median = 0;
   std::size_t noise_went_up = 0;  ///< of those, points whose region took the larger size noise_up_k
   int noise_up_k = 0;
+  /// The slight-noise stage (params low_noise_*; docs/decisions.md, "Slight noise"): the cloud's
+  /// median gate value and its residual ratio of the two jet sizes (0 where not measured),
+  /// whether the cloud passed both tests, and the distinct points whose normal it replaced.
+  double low_noise_gate_median = 0;
+  double low_noise_scale_ratio = 0;
+  bool low_noise_ran = false;
+  std::size_t low_noise_refitted = 0;
   /// Distinct points whose one-ring kept a gap after the retries and whose normal is a jet's over
   /// gap_jet_k neighbours (params gap_jet_*).
   std::size_t gap_jets = 0;

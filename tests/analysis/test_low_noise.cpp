@@ -1,0 +1,164 @@
+// The slight-noise stage (docs/decisions.md, "Slight noise"): a cloud whose noise is a few
+// percent of the spacing, too weak for the noise gate, has its smooth points refitted over their
+// agreeing neighbours; clean clouds, and clean clouds with fine detail, are left alone.
+
+#include "onering/analysis/analyze.hpp"
+#include "onering/core/error.hpp"
+
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace onering {
+namespace {
+
+constexpr std::size_t kSpherePoints = 20000;
+// The spacing of 20 000 points on the unit sphere, sqrt(4 pi / 20000).
+const double kSpacing = std::sqrt(4 * std::numbers::pi / static_cast<double>(kSpherePoints));
+
+// Points on the unit sphere, moved along the radius by Gaussian noise of sigma.
+PointSet noisy_sphere(double sigma, std::uint64_t seed) {
+  PointSet ps;
+  ps.positions = test::sphere_points(kSpherePoints, 1.0, seed);
+  std::mt19937_64 rng(seed + 1);
+  std::normal_distribution<double> g(0.0, sigma);
+  for (Eigen::Vector3d& p : ps.positions) p *= 1.0 + g(rng);
+  return ps;
+}
+
+// RMS unoriented angle to truth(i), degrees, over the points where `use(i)`.
+template <class Truth, class Use>
+double rms_deg(const PointAnalysis& a, Truth truth, Use use) {
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.normals.size(); ++i) {
+    if (!use(i)) continue;
+    const double e = test::unoriented_angle_deg(a.normals[i], truth(i));
+    s += e * e;
+    ++n;
+  }
+  return n ? std::sqrt(s / static_cast<double>(n)) : 0.0;
+}
+
+AnalysisParams stage_off() {
+  AnalysisParams p;
+  p.low_noise_refit = false;
+  return p;
+}
+
+TEST(LowNoise, ASlightlyNoisySphereGetsBetterNormals) {
+  // Noise of 8% of the spacing: the noise gate (a fifth of the spacing) stays shut.
+  const PointSet ps = noisy_sphere(0.08 * kSpacing, 7);
+  AnalysisReport report;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(ps, stage_off());
+  EXPECT_EQ(report.noise_refitted, 0u);
+  EXPECT_TRUE(report.low_noise_ran);
+  EXPECT_GT(report.low_noise_gate_median, AnalysisParams{}.low_noise_gate_min);
+  EXPECT_LT(report.low_noise_scale_ratio, AnalysisParams{}.low_noise_scale_ratio);
+  EXPECT_GT(report.low_noise_refitted, ps.size() * 9 / 10);
+  auto truth = [&](std::size_t i) { return ps.positions[i].normalized(); };
+  auto all = [](std::size_t) { return true; };
+  const double before = rms_deg(without, truth, all), after = rms_deg(with, truth, all);
+  EXPECT_LT(after, 0.6 * before) << "one-ring " << before << " deg, with the stage " << after << " deg";
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_GE(with.normals[i].dot(without.normals[i]), 0.0) << i;
+}
+
+TEST(LowNoise, ACleanCloudIsLeftAlone) {
+  const PointSet ps = noisy_sphere(0.0, 9);
+  AnalysisReport report;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(ps, stage_off());
+  EXPECT_LT(report.low_noise_gate_median, AnalysisParams{}.low_noise_gate_min);
+  EXPECT_FALSE(report.low_noise_ran);
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(with.normals[i], without.normals[i]) << i;
+}
+
+// A clean height field with bumps four spacings across: its jets leave residuals like slight
+// noise's, but they grow with the fit's size, and the stage stays off.
+TEST(LowNoise, FineDetailIsNotTakenForNoise) {
+  PointSet ps;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::size_t n = 20000;
+  const double h = 1.0 / std::sqrt(static_cast<double>(n)), wave = 4 * h, amplitude = 0.3 * h;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = u(rng), y = u(rng);
+    ps.positions.emplace_back(x, y, amplitude * std::sin(2 * std::numbers::pi * x / wave) * std::sin(2 * std::numbers::pi * y / wave));
+  }
+  AnalysisReport report;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(ps, stage_off());
+  ASSERT_GE(report.low_noise_gate_median, AnalysisParams{}.low_noise_gate_min) << "the case must look like slight noise";
+  EXPECT_GT(report.low_noise_scale_ratio, AnalysisParams{}.low_noise_scale_ratio);
+  EXPECT_FALSE(report.low_noise_ran);
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(with.normals[i], without.normals[i]) << i;
+}
+
+// A cube's faces with noise of 8% of the spacing: the faces get better normals, and the points
+// beside the edges do not get worse (the fit counts only the neighbours that agree).
+TEST(LowNoise, CreasesAreNotAveragedOver) {
+  PointSet ps;
+  std::vector<Eigen::Vector3d> truth;
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t per_face = 4000;
+  const double h = 2.0 / std::sqrt(static_cast<double>(per_face));
+  std::normal_distribution<double> g(0.0, 0.08 * h);
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double side : {-1.0, 1.0})
+      for (std::size_t i = 0; i < per_face; ++i) {
+        Eigen::Vector3d p(u(rng), u(rng), u(rng));
+        p[axis] = side;
+        Eigen::Vector3d n = Eigen::Vector3d::Zero();
+        n[axis] = side;
+        ps.positions.push_back(p + g(rng) * n);
+        truth.push_back(n);
+      }
+  AnalysisReport report;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(ps, stage_off());
+  ASSERT_TRUE(report.low_noise_ran);
+  auto t = [&](std::size_t i) { return truth[i]; };
+  // Distance to the nearest edge: the second largest |coordinate| away from 1.
+  auto edge_distance = [&](std::size_t i) {
+    Eigen::Vector3d a = ps.positions[i].cwiseAbs();
+    std::sort(a.data(), a.data() + 3);
+    return 1.0 - a[1];
+  };
+  auto near = [&](std::size_t i) { return edge_distance(i) < 1.5 * h; };
+  auto far = [&](std::size_t i) { return edge_distance(i) > 4 * h; };
+  const double far_before = rms_deg(without, t, far), far_after = rms_deg(with, t, far);
+  const double near_before = rms_deg(without, t, near), near_after = rms_deg(with, t, near);
+  EXPECT_LT(far_after, 0.6 * far_before) << far_before << " -> " << far_after << " deg on the faces";
+  EXPECT_LT(near_after, 1.05 * near_before) << near_before << " -> " << near_after << " deg beside the edges";
+}
+
+TEST(LowNoise, SameNormalsOnOneAndTwoThreads) {
+  const PointSet ps = noisy_sphere(0.08 * kSpacing, 17);
+  RunControl one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const PointAnalysis a = analyze(ps, AnalysisParams{}, one), b = analyze(ps, AnalysisParams{}, two);
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(a.normals[i], b.normals[i]) << i;
+}
+
+TEST(LowNoise, ParametersAreChecked) {
+  AnalysisParams p;
+  p.low_noise_k = 6;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_agreement_deg = 0;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_consistency = 0;
+  EXPECT_THROW(p.validate(), ParameterError);
+}
+
+}  // namespace
+}  // namespace onering
