@@ -190,6 +190,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   method::LowNoiseReport low_noise;
   // The smooth shapes of refitted points, at their new normals.
   auto redecide_shapes = [&](const std::vector<std::uint32_t>& refitted, const RunControl& rc) {
+    if (refitted.empty()) return;
     const auto ks = std::min(static_cast<std::size_t>(params.shape_k), kn);
     parallel_for(refitted.size(), rc, [&](std::size_t s, int thread) {
       const std::uint32_t i = refitted[s];
@@ -206,14 +207,12 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     const double refit_start = gate_first ? analysis_end : analysis_end + 0.02;
     if (!gate_first) gated = method::gate_noisy_points(index, gate_raw, params, part_of(control, analysis_end, refit_start));
     noise = method::refit_noisy_normals(index, merge.unique, gate_raw, gated, u.normals, params,
-                                        part_of(control, refit_start, 0.97));
-    redecide_shapes(noise.refitted, part_of(control, 0.97, 1));
+                                        part_of(control, refit_start, 0.95));
+    redecide_shapes(noise.refitted, part_of(control, 0.95, 0.96));
     // Slight noise: the points the refit left (docs/decisions.md, "Slight noise").
-    {
-      low_noise = method::refit_slightly_noisy(index, merge.unique, gate_raw, gated, u.shape, u.normals, params,
-                                               part_of(control, refit_start, 0.97));
-      redecide_shapes(low_noise.refitted, part_of(control, 0.97, 1));
-    }
+    low_noise = method::refit_slightly_noisy(index, merge.unique, gate_raw, gated, u.shape, u.normals, params,
+                                             part_of(control, 0.96, 0.99));
+    redecide_shapes(low_noise.refitted, part_of(control, 0.99, 1));
   }
 
   // Rings across a gap: where the noise refit did not already give a jet's normal.

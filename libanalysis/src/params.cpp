@@ -87,7 +87,9 @@ void AnalysisParams::validate() const {
   require(noise_point_gate_threshold >= 0, "noise_point_gate_threshold", ">= 0");
   require(noise_point_feature_ratio >= 0, "noise_point_feature_ratio", ">= 0");
   require(low_noise_gate_min >= 0, "low_noise_gate_min", ">= 0");
+  require(low_noise_scale_k >= 7 && low_noise_scale_k <= 1000, "low_noise_scale_k", "in [7, 1000]");
   require(low_noise_scale_ratio > 0, "low_noise_scale_ratio", "> 0");
+  require(low_noise_min_weight >= 7, "low_noise_min_weight", ">= 7 (a jet's six coefficients and one)");
   require(low_noise_k >= 7 && low_noise_k <= 1000, "low_noise_k", "in [7, 1000]");
   require(low_noise_agreement_deg > 0 && low_noise_agreement_deg <= 90, "low_noise_agreement_deg", "in (0, 90]");
   require(low_noise_consistency > 0, "low_noise_consistency", "> 0");

@@ -2,6 +2,7 @@
 // percent of the spacing, too weak for the noise gate, has its smooth points refitted over their
 // agreeing neighbours; clean clouds, and clean clouds with fine detail, are left alone.
 
+#include "method/noise_refit.hpp"
 #include "onering/analysis/analyze.hpp"
 #include "onering/core/error.hpp"
 
@@ -9,8 +10,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <span>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -131,12 +136,65 @@ TEST(LowNoise, CreasesAreNotAveragedOver) {
     std::sort(a.data(), a.data() + 3);
     return 1.0 - a[1];
   };
-  auto near = [&](std::size_t i) { return edge_distance(i) < 1.5 * h; };
+  // Beside an edge, within the reach of a 36-point fit (about 3.4 spacings), and beyond it.
+  auto at = [&](std::size_t i) { return edge_distance(i) < 1.5 * h; };
+  auto beside = [&](std::size_t i) { return edge_distance(i) >= 1.5 * h && edge_distance(i) < 4 * h; };
   auto far = [&](std::size_t i) { return edge_distance(i) > 4 * h; };
+  for (const auto& [name, in] : {std::pair<const char*, std::function<bool(std::size_t)>>{"at the edges", at},
+                                 {"beside the edges", beside}}) {
+    const double before = rms_deg(without, t, in), after = rms_deg(with, t, in);
+    EXPECT_LT(after, 1.05 * before) << before << " -> " << after << " deg " << name;
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) changed += in(i) && with.normals[i] != without.normals[i];
+    EXPECT_GT(changed, 100u) << name << ": the stage must act there for the check to mean anything";
+  }
   const double far_before = rms_deg(without, t, far), far_after = rms_deg(with, t, far);
-  const double near_before = rms_deg(without, t, near), near_after = rms_deg(with, t, near);
   EXPECT_LT(far_after, 0.6 * far_before) << far_before << " -> " << far_after << " deg on the faces";
-  EXPECT_LT(near_after, 1.05 * near_before) << near_before << " -> " << near_after << " deg beside the edges";
+}
+
+// Most of a sphere slightly noisy, a cap clean: the cap is a clean part of the cloud (its local
+// gate median is under the floor) and keeps its normals.
+TEST(LowNoise, TheCleanPartOfACloudIsLeftAlone) {
+  PointSet ps;
+  ps.positions = test::sphere_points(kSpherePoints, 1.0, 19);
+  std::mt19937_64 rng(20);
+  std::normal_distribution<double> g(0.0, 0.12 * kSpacing);
+  for (Eigen::Vector3d& p : ps.positions)
+    if (p.z() > -0.5) p *= 1.0 + g(rng);
+  AnalysisReport report;
+  const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
+  const PointAnalysis without = analyze(ps, stage_off());
+  ASSERT_TRUE(report.low_noise_ran);
+  std::size_t clean_changed = 0, noisy_changed = 0, clean = 0, noisy = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const bool changed = with.normals[i] != without.normals[i];
+    // A band of five spacings about the border mixes both parts.
+    if (ps.positions[i].z() < -0.5 - 5 * kSpacing) clean_changed += changed, ++clean;
+    if (ps.positions[i].z() > -0.5 + 5 * kSpacing) noisy_changed += changed, ++noisy;
+  }
+  EXPECT_EQ(clean_changed, 0u) << "of " << clean;
+  EXPECT_GT(noisy_changed, noisy * 8 / 10);
+}
+
+// The extra weights multiply the distance weights: all ones is the plain weighted fit, bit for bit.
+TEST(LowNoise, AJetWithUnitExtraWeightsIsThePlainJet) {
+  const std::vector<Eigen::Vector3d> cloud = test::sphere_points(37, 1.0, 23);
+  std::vector<Eigen::Vector3d> pts(cloud.begin(), cloud.end());
+  const std::vector<double> ones(pts.size(), 1.0);
+  for (const bool weighted : {false, true}) {
+    const method::JetFit a = method::fit_jet(pts, weighted), b = method::fit_jet(pts, weighted, false, ones);
+    ASSERT_TRUE(a.ok);
+    EXPECT_EQ(a.normal, b.normal);
+    EXPECT_EQ(a.plane_normal, b.plane_normal);
+    EXPECT_EQ(a.residual, b.residual);
+  }
+  // Zero weight on the far half of the points: the fit is that of the near half.
+  std::vector<double> half(pts.size(), 1.0);
+  std::fill(half.begin() + 19, half.end(), 0.0);
+  const method::JetFit c = method::fit_jet(pts, false, false, half);
+  const method::JetFit d = method::fit_jet(std::span<const Eigen::Vector3d>(pts.data(), 19), false);
+  ASSERT_TRUE(c.ok && d.ok);
+  EXPECT_LT((c.normal - d.normal).norm(), 1e-9);
 }
 
 TEST(LowNoise, SameNormalsOnOneAndTwoThreads) {
@@ -144,7 +202,10 @@ TEST(LowNoise, SameNormalsOnOneAndTwoThreads) {
   RunControl one, two;
   one.threads = 1;
   two.threads = 2;
-  const PointAnalysis a = analyze(ps, AnalysisParams{}, one), b = analyze(ps, AnalysisParams{}, two);
+  AnalysisReport report;
+  const PointAnalysis a = analyze(ps, AnalysisParams{}, one, &report), b = analyze(ps, AnalysisParams{}, two);
+  ASSERT_TRUE(report.low_noise_ran);
+  ASSERT_GT(report.low_noise_refitted, ps.size() / 2);
   for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(a.normals[i], b.normals[i]) << i;
 }
 
@@ -158,6 +219,25 @@ TEST(LowNoise, ParametersAreChecked) {
   p = {};
   p.low_noise_consistency = 0;
   EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_k = 1001;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_agreement_deg = 91;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_gate_min = -0.01;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_scale_ratio = 0;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_scale_k = 6;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.low_noise_min_weight = 6;
+  EXPECT_THROW(p.validate(), ParameterError);
+  EXPECT_NO_THROW(AnalysisParams{}.validate());
 }
 
 }  // namespace

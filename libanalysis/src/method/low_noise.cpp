@@ -38,8 +38,11 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
                                     const RunControl& control) {
   LowNoiseReport rep;
   const std::size_t m = points.size();
-  const auto k = static_cast<std::size_t>(p.low_noise_k), gate_k = static_cast<std::size_t>(p.noise_gate_k);
-  if (!p.noise_refit || !p.low_noise_refit || gate_raw.size() != m || m < std::max(k, 2 * gate_k) + 1) return rep;
+  const auto k = static_cast<std::size_t>(p.low_noise_k), gate_k = static_cast<std::size_t>(p.noise_gate_k),
+             scale_k = static_cast<std::size_t>(p.low_noise_scale_k);
+  // The noise-or-detail test needs a larger jet than the gate's.
+  if (!p.noise_refit || !p.low_noise_refit || gate_raw.size() != m || scale_k <= gate_k || m < std::max(k, scale_k) + 1)
+    return rep;
   {
     std::vector<double> g(gate_raw.begin(), gate_raw.end());
     rep.gate_median = median_of(g);
@@ -48,7 +51,7 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
 
   const int threads = thread_count(control);
   std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
-  for (auto& b : buf) b = std::make_unique<Buffers>(std::max(k, 2 * gate_k));
+  for (auto& b : buf) b = std::make_unique<Buffers>(std::max(k, scale_k));
 
   // Noise or detail: noise leaves the same residual at both sizes, a surface's detail beyond the
   // quadric grows with the size.
@@ -57,10 +60,10 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
   parallel_for(samples, part_of(control, 0.0, 0.1), [&](std::size_t s, int t) {
     JetBuffers& b = buf[static_cast<std::size_t>(t)]->jet;
     const auto i = static_cast<std::uint32_t>(s * m / samples);
-    const std::size_t found = gather_nearest(index, points, i, 2 * gate_k, b);
-    if (found < 2 * gate_k) return;
+    const std::size_t found = gather_nearest(index, points, i, scale_k, b);
+    if (found < scale_k) return;
     const JetFit small = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), gate_k + 1));
-    const JetFit large = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), 2 * gate_k + 1));
+    const JetFit large = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), scale_k + 1));
     if (small.ok && large.ok && small.residual > 0) ratio[s] = large.residual / small.residual;
   });
   std::vector<double> finite;
@@ -87,9 +90,6 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
   });
 
   const double cos_agree = std::cos(p.low_noise_agreement_deg * std::numbers::pi / 180);
-  // A jet has six coefficients: below seven agreeing neighbours' worth of weight the fit is not
-  // posed (near a crease whose other face holds most of the neighbourhood), and the ring stays.
-  constexpr double kMinWeight = 7;
   std::vector<Eigen::Vector3d> fitted(m);
   std::vector<std::uint8_t> take(m, 0);
   parallel_for(m, part_of(control, 0.5, 1.0), [&](std::size_t i, int t) {
@@ -112,7 +112,9 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
       bb.extra[j + 1] = std::clamp((dot - cos_agree) / (1 - cos_agree), 0.0, 1.0);
       total += bb.extra[j + 1];
     }
-    if (total < kMinWeight) return;
+    // Too few agreeing neighbours (beside a crease whose other face holds most of them): the
+    // ring stays.
+    if (total < p.low_noise_min_weight) return;
     const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), found + 1), true, false,
                              std::span<const double>(bb.extra.data(), found + 1));
     if (!f.ok) return;

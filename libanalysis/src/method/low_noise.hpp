@@ -27,18 +27,18 @@ struct LowNoiseReport {
   std::vector<std::uint32_t> refitted;  ///< points whose normal was replaced, ascending
 };
 
-/// The stage (params low_noise_*). `gate_raw` holds noise_gate_value for every point, `gated`
-/// the noise refit's points (empty: none), which are left alone; `shape` the search's classes.
-/// Runs only with noise_refit and low_noise_refit on, and only when the cloud's median gate
-/// value is at least low_noise_gate_min and below noise_gate_threshold (above it the cloud is
-/// noisy, and the refit's), and its median ratio of box-jet
-/// residuals over 2 x noise_gate_k and noise_gate_k neighbours (2 000 points spread by index,
-/// noise_scale_samples) at most low_noise_scale_ratio. Then every smooth point gets the fit of
-/// its low_noise_k nearest, weighted by distance and by the agreement of their plain jet normals
-/// with its own (a plane where it is flat, else a jet), signed as before, when the median gate
-/// value of the point and those neighbours is at least low_noise_gate_min (a clean part of the
-/// cloud is left alone) and the fit is within low_noise_consistency x that median (radians) of
-/// its normal. Deterministic for any thread count.
+/// The stage (params low_noise_*, documented in params.hpp). `gate_raw` holds noise_gate_value
+/// for every point, `gated` the noise refit's points (empty: none), which are left alone; `shape`
+/// the search's classes. Runs only with noise_refit and low_noise_refit on, and only when the
+/// cloud's median gate value is in [low_noise_gate_min, noise_gate_threshold) (above it the cloud
+/// is noisy, and the refit's) and its median ratio of box-jet residuals over low_noise_scale_k
+/// and noise_gate_k neighbours is at most low_noise_scale_ratio. Then every smooth point whose
+/// local median gate value (over it and its low_noise_k nearest) is at least low_noise_gate_min
+/// gets the fit of those nearest, weighted by distance and by the agreement of their plain jet
+/// normals with its own (a plane where it is flat, else a jet), signed as before, when the fit
+/// is within low_noise_consistency x that median (capped by the cloud's; radians) of its
+/// normal, or of its plain jet's where that jet shows no bias. Deterministic for any thread
+/// count.
 LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                     std::span<const float> gate_raw, std::span<const std::uint8_t> gated,
                                     std::span<const ShapeClass> shape,

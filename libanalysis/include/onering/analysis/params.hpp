@@ -303,22 +303,26 @@ struct AnalysisParams {
   /// finds too few noisy points for the refit, noise of 4-15% of the spacing still tilts each
   /// ring's normal by about that fraction in radians, where a fit over tens of points averages
   /// it. The stage runs on the points the refit left, when the cloud's median gate value is at
-  /// least low_noise_gate_min and below noise_gate_threshold, and its median residual ratio of box jets over 2 x noise_gate_k and noise_gate_k neighbours is
-  /// at most low_noise_scale_ratio (noise leaves the same residual at both sizes; the surface's
-  /// own detail grows with the size: 1.65-2.2 on every clean cloud measured, 1.06-1.19 under
-  /// noise).
+  /// least low_noise_gate_min and below noise_gate_threshold, and the median ratio of box-jet
+  /// residuals over low_noise_scale_k and noise_gate_k neighbours (noise_scale_samples points
+  /// spread by index) is at most low_noise_scale_ratio: noise leaves the same residual at both
+  /// sizes, a surface's own detail grows with the size (1.65-2.2 on every clean cloud measured,
+  /// 1.06-1.19 under noise).
   bool low_noise_refit = true;
   double low_noise_gate_min = 0.02;
+  int low_noise_scale_k = 24;
   double low_noise_scale_ratio = 1.3;
   /// Each smooth point then takes a fit over its low_noise_k nearest, weighted by distance
   /// (Epanechnikov) and by how well each neighbour's plain jet normal agrees with its own
   /// (falling from 1 at 0 degrees to 0 at low_noise_agreement_deg): a plane where the point is
-  /// labelled flat, a jet elsewhere ...
+  /// labelled flat, a jet elsewhere; none under low_noise_min_weight points' worth of weight ...
   int low_noise_k = 36;
   double low_noise_agreement_deg = 25;
-  /// ... where the median gate value of the point and those neighbours is at least
-  /// low_noise_gate_min too, and the fit lies within low_noise_consistency x that median
-  /// (radians) of the ring's normal: further off, it has bias the noise does not explain.
+  double low_noise_min_weight = 7;
+  /// ... where the median gate value of the point and those neighbours (the noise there) is at
+  /// least low_noise_gate_min too, and the fit lies within low_noise_consistency x that median,
+  /// capped by the cloud's (radians), of the ring's normal, or of the plain jet's where that
+  /// jet's residual over the spacing is within noise_bias_factor of the noise there (no bias).
   double low_noise_consistency = 3;
 
   // --- Randomness (section 4.2 importance sampling) ----------------------------------------------
