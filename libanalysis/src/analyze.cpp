@@ -215,11 +215,16 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     redecide_shapes(low_noise.refitted, part_of(control, 0.99, 1));
   }
 
+  // The later stages leave the points whose normal either noise stage already replaced.
+  auto unflag_refitted = [&](std::vector<std::uint8_t>& flags) {
+    for (const auto* list : {&noise.refitted, &low_noise.refitted})
+      for (const std::uint32_t i : *list) flags[i] = 0;
+  };
+
   // Rings across a gap: where the noise refit did not already give a jet's normal.
   std::size_t gap_jets = 0;
   if (!gap.empty()) {
-    for (const std::uint32_t i : noise.refitted) gap[i] = 0;
-    for (const std::uint32_t i : low_noise.refitted) gap[i] = 0;
+    unflag_refitted(gap);
     for (const std::uint32_t i : method::fit_gap_jets(index, merge.unique, flagged(gap), u.normals, params,
                                                       part_of(control, 1.0, 1.0))) {
       ++gap_jets;
@@ -231,8 +236,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   // jet has replaced its normal since).
   std::size_t slice_normals = 0;
   if (!one_slice.empty()) {
-    for (const std::uint32_t i : noise.refitted) one_slice[i] = 0;
-    for (const std::uint32_t i : low_noise.refitted) one_slice[i] = 0;
+    unflag_refitted(one_slice);
     slice_normals =
         method::fit_slice_normals(index, merge.unique, flagged(one_slice), u.normals, params, part_of(control, 1.0, 1.0))
             .size();

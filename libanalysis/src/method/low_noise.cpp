@@ -74,8 +74,7 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
   rep.ran = true;
 
   // The plain jets' normals, which weigh the neighbours' agreement, and their residuals over the
-  // spacing (the mean distance to the 6 nearest, as the gate's).
-  constexpr std::size_t kSpacing = 6;
+  // spacing (the gate's).
   std::vector<Eigen::Vector3d> plain(m);
   std::vector<float> plain_residual(m, std::numeric_limits<float>::infinity());
   parallel_for(m, part_of(control, 0.1, 0.5), [&](std::size_t i, int t) {
@@ -83,9 +82,7 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
     const std::size_t found = gather_nearest(index, points, static_cast<std::uint32_t>(i), k, b);
     const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), found + 1), true);
     plain[i] = f.ok ? f.normal : normals[i];
-    double h = 0;
-    for (std::size_t j = 0; j < std::min(kSpacing, found); ++j) h += std::sqrt(b.d2[j]);
-    h /= static_cast<double>(std::max<std::size_t>(1, std::min(kSpacing, found)));
+    const double h = point_spacing(std::span<const Eigen::Vector3d>(b.pts.data(), found + 1));
     if (f.ok && h > 0) plain_residual[i] = static_cast<float>(f.residual / h);
   });
 

@@ -126,13 +126,21 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditi
   return out;
 }
 
+namespace {
+constexpr std::size_t kSpacing = 6;  // the spacing: mean distance to the 6 nearest, a hexagon's ring
+}  // namespace
+
+double point_spacing(std::span<const Eigen::Vector3d> pts) {
+  const std::size_t c = pts.empty() ? 0 : std::min(pts.size() - 1, kSpacing);
+  double h = 0;
+  for (std::size_t j = 1; j <= c; ++j) h += (pts[j] - pts[0]).norm();
+  return c == 0 ? 0.0 : h / static_cast<double>(c);
+}
+
 double noise_gate_value(std::span<const Eigen::Vector3d> nearest, const AnalysisParams& p) {
-  constexpr std::size_t kSpacing = 6;  // the spacing: mean distance to the 6 nearest, a hexagon's ring
   const auto k = static_cast<std::size_t>(p.noise_gate_k);
   if (nearest.size() < k + 1 || nearest.size() < kSpacing + 1) return 0;
-  double h = 0;
-  for (std::size_t j = 1; j <= kSpacing; ++j) h += (nearest[j] - nearest[0]).norm();
-  h /= kSpacing;
+  const double h = point_spacing(nearest);
   if (!(h > 0)) return 0;
   const JetFit f = fit_jet(nearest.first(k + 1));
   return f.ok ? f.residual / h : 0.0;

@@ -57,6 +57,10 @@ std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false, bool conditioning = false,
                std::span<const double> extra = {});
 
+/// The point spacing of the gate and the slight-noise stage: the mean distance from pts[0] (the
+/// point) to the next six points of `pts` (its nearest, nearest first), or to all of them when
+/// there are fewer; 0 when there are none.
+double point_spacing(std::span<const Eigen::Vector3d> pts);
 /// The gate statistic of one point: the jet residual over the point and its `gate_k` nearest
 /// neighbours, divided by the point spacing (the mean distance to the 6 nearest). About 0.01 on
 /// clean samples of smooth or sharp surfaces, 0.2 and above once the noise is a fifth of the
