@@ -28,6 +28,7 @@ onering_add_library(onering_analysis analysis
   src/method/low_noise.cpp
   src/method/gap_jet.cpp
   src/method/slice_normal.cpp
+  src/method/flat_refit.cpp
   src/analyze.cpp
   src/io/analysis_io.cpp
 )

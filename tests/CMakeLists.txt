@@ -28,6 +28,7 @@ add_executable(onering_tests
   analysis/test_slice_normal.cpp
   analysis/test_misfit_fallback.cpp  # issue 13, claim (d)
   analysis/test_face_points.cpp  # issue 13, claim (d)
+  analysis/test_flat_refit.cpp  # issue 12, bench noise on flat points
   # evaluation: synthetic suite, baselines, sweeps, mesh cases, metrics, the real-data claim
   evaluation/test_baselines.cpp
   evaluation/test_synthetic.cpp

@@ -69,6 +69,9 @@ void print_analysis_summary(const PointAnalysis& result, const AnalysisReport& r
   if (report.slice_normals > 0)
     std::printf("slices: %zu distinct points on one slice's curve took the normal across the slices\n",
                 report.slice_normals);
+  if (report.flat_planes > 0)
+    std::printf("flat: %zu distinct uncertain flat points took the plane of their agreeing neighbours\n",
+                report.flat_planes);
 }
 
 void print_orientation_summary(const OrientationResult& o) {

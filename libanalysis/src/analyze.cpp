@@ -4,6 +4,7 @@
 #include "onering/core/knn_index.hpp"
 
 #include "method/gap_jet.hpp"
+#include "method/flat_refit.hpp"
 #include "method/low_noise.hpp"
 #include "method/noise_refit.hpp"
 #include "method/slice_normal.hpp"
@@ -242,6 +243,18 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
             .size();
   }
 
+  // Uncertain flat points: last, so that the planes weigh every other stage's normals; the
+  // noise stages' points keep their fits (docs/decisions.md, "Uncertain flat points").
+  std::size_t flat_planes = 0;
+  if (params.flat_refit) {
+    std::vector<std::uint8_t> skip(noise.refitted.empty() && low_noise.refitted.empty() ? 0 : m, 0);
+    for (const auto* list : {&noise.refitted, &low_noise.refitted})
+      for (const std::uint32_t i : *list) skip[i] = 1;
+    flat_planes = method::refit_uncertain_flat(index, merge.unique, u.shape, u.confidence, skip, u.normals, params,
+                                               part_of(control, 1.0, 1.0))
+                      .size();
+  }
+
   // Scatter to input order; duplicates share their representative's result.
   const std::size_t n = points.size();
   PointAnalysis out;
@@ -270,6 +283,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
     for (const auto& s : state) report->times += s->times;
     report->gap_jets = gap_jets;
     report->slice_normals = slice_normals;
+    report->flat_planes = flat_planes;
     report->noise_refitted = noise.refitted.size();
     report->noise_scale_k = noise.scale_k;
     report->noise_gate_median = noise.gate_median;

@@ -93,6 +93,12 @@ void AnalysisParams::validate() const {
   require(low_noise_k >= 7 && low_noise_k <= 1000, "low_noise_k", "in [7, 1000]");
   require(low_noise_agreement_deg > 0 && low_noise_agreement_deg <= 90, "low_noise_agreement_deg", "in (0, 90]");
   require(low_noise_consistency > 0, "low_noise_consistency", "> 0");
+  require(flat_refit_max_confidence >= 0 && flat_refit_max_confidence <= 1, "flat_refit_max_confidence", "in [0, 1]");
+  require(flat_refit_k >= 3 && flat_refit_k <= 1000, "flat_refit_k", "in [3, 1000]");
+  require(flat_refit_agreement > 0, "flat_refit_agreement", "> 0");
+  require(flat_refit_max_angle_deg > 0 && flat_refit_max_angle_deg <= 90, "flat_refit_max_angle_deg", "in (0, 90]");
+  require(flat_refit_min_spread >= 0 && flat_refit_min_spread <= 1, "flat_refit_min_spread", "in [0, 1]");
+  require(flat_refit_max_residual >= 0, "flat_refit_max_residual", ">= 0");
   require(confidence_noise_scale > 0, "confidence_noise_scale", "> 0");
   require(confidence_ring_scale > 0, "confidence_ring_scale", "> 0");
 }

@@ -45,6 +45,9 @@ struct AnalysisReport {
   /// Distinct points on one contour slice's curve that took the normal across the slices
   /// (docs/decisions.md, "Normals across slices").
   std::size_t slice_normals = 0;
+  /// Distinct points labelled flat with a low confidence that took an agreement-weighted plane
+  /// (params flat_refit_*; docs/decisions.md, "Uncertain flat points").
+  std::size_t flat_planes = 0;
 };
 
 }  // namespace onering

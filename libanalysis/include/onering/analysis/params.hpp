@@ -324,6 +324,24 @@ struct AnalysisParams {
   /// capped by the cloud's (radians), of the ring's normal, or of the plain jet's where that
   /// jet's residual over the spacing is within noise_bias_factor of the noise there (no bias).
   double low_noise_consistency = 3;
+  /// Uncertain flat points (not in the paper; docs/decisions.md, "Uncertain flat points"). A
+  /// point labelled flat whose confidence is below flat_refit_max_confidence (beside a crease,
+  /// or on a mesh's long thin triangles) can keep a ring normal several degrees off, where a
+  /// plane over its flat_refit_k nearest that counts only the neighbours whose normals agree
+  /// with its own is exact. Each neighbour j weighs exp(-((1 - |n . n_j|) / flat_refit_agreement)^2)
+  /// (the normal-based weighting of Vanco & Brunnett that the paper's baselines use); the plane
+  /// is taken, signed as before, when it lies within flat_refit_max_angle_deg of the point's
+  /// normal, its weighted points spread in two directions (middle over largest eigenvalue at
+  /// least flat_refit_min_spread: not along one contour slice), and their RMS distance to it is
+  /// at most flat_refit_max_residual of the spacing (the part is flat at this scale). The noise
+  /// stages' points are left alone.
+  bool flat_refit = true;
+  double flat_refit_max_confidence = 0.2;
+  int flat_refit_k = 25;
+  double flat_refit_agreement = 0.1;
+  double flat_refit_max_angle_deg = 30;
+  double flat_refit_min_spread = 0.1;
+  double flat_refit_max_residual = 0.03;
 
   // --- Randomness (section 4.2 importance sampling) ----------------------------------------------
   /// The generator of point i is seeded from (seed, i): results do not depend on thread count.
