@@ -27,27 +27,12 @@ constexpr std::size_t kSpherePoints = 20000;
 const double kSpacing = std::sqrt(4 * std::numbers::pi / static_cast<double>(kSpherePoints));
 
 // Points on the unit sphere, moved along the radius by Gaussian noise of sigma.
-PointSet noisy_sphere(double sigma, std::uint64_t seed) {
-  PointSet ps;
-  ps.positions = test::sphere_points(kSpherePoints, 1.0, seed);
-  std::mt19937_64 rng(seed + 1);
-  std::normal_distribution<double> g(0.0, sigma);
-  for (Eigen::Vector3d& p : ps.positions) p *= 1.0 + g(rng);
-  return ps;
-}
+PointSet noisy_sphere(double sigma, std::uint64_t seed) { return test::noisy_sphere(kSpherePoints, sigma, seed); }
 
 // RMS unoriented angle to truth(i), degrees, over the points where `use(i)`.
 template <class Truth, class Use>
 double rms_deg(const PointAnalysis& a, Truth truth, Use use) {
-  double s = 0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < a.normals.size(); ++i) {
-    if (!use(i)) continue;
-    const double e = test::unoriented_angle_deg(a.normals[i], truth(i));
-    s += e * e;
-    ++n;
-  }
-  return n ? std::sqrt(s / static_cast<double>(n)) : 0.0;
+  return test::rms_angle_deg(a.normals, truth, use);
 }
 
 AnalysisParams stage_off() {

@@ -18,25 +18,12 @@
 namespace onering {
 namespace {
 
-// n points on the unit sphere, moved along the radius by Gaussian noise of sigma.
-PointSet noisy_sphere(std::size_t n, double sigma, std::uint64_t seed) {
-  PointSet ps;
-  ps.positions = test::sphere_points(n, 1.0, seed);
-  std::mt19937_64 rng(seed + 1);
-  std::normal_distribution<double> g(0.0, sigma);
-  for (Eigen::Vector3d& p : ps.positions) p *= 1.0 + g(rng);
-  return ps;
-}
+using test::noisy_sphere;
 
 // The RMS unoriented angle between each analysis normal and truth(i), in degrees.
 template <class Truth>
 double rms_error_deg(const PointAnalysis& a, Truth truth) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.normals.size(); ++i) {
-    const double e = test::unoriented_angle_deg(a.normals[i], truth(i));
-    s += e * e;
-  }
-  return std::sqrt(s / static_cast<double>(a.normals.size()));
+  return test::rms_angle_deg(a.normals, truth, [](std::size_t) { return true; });
 }
 // ... on a sphere about the origin, whose normal is the position.
 double rms_error_deg(const PointSet& ps, const PointAnalysis& a) {

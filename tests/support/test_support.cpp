@@ -51,6 +51,15 @@ std::vector<Eigen::Vector3d> sphere_points(std::size_t n, double r, std::uint64_
   return p;
 }
 
+PointSet noisy_sphere(std::size_t n, double sigma, std::uint64_t seed) {
+  PointSet ps;
+  ps.positions = sphere_points(n, 1.0, seed);
+  std::mt19937_64 rng(seed + 1);
+  std::normal_distribution<double> g(0.0, sigma);
+  for (Eigen::Vector3d& p : ps.positions) p *= 1.0 + g(rng);
+  return ps;
+}
+
 double unoriented_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double c = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
   return std::acos(c) * 180.0 / std::numbers::pi;

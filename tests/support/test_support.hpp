@@ -5,9 +5,11 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,12 +21,30 @@ std::vector<Eigen::Vector3d> random_cloud(std::size_t n, std::uint64_t seed);
 /// n points uniform on the sphere of radius r about the origin, seeded (Fibonacci when jitter = 0).
 std::vector<Eigen::Vector3d> sphere_points(std::size_t n, double r, std::uint64_t seed, bool fibonacci = false);
 
-/// An analysis holding only the given one-rings (every other field at its default), for tests of
-/// what is built from the rings: the graph, the disks, the embedding's input check.
-PointAnalysis with_rings(const std::vector<std::vector<std::uint32_t>>& rings);
+/// n points on the unit sphere about the origin (sphere_points), each moved along the radius by
+/// Gaussian noise of sigma, seeded.
+PointSet noisy_sphere(std::size_t n, double sigma, std::uint64_t seed);
 
 /// Unit angle between two directions, ignoring sign, in degrees.
 double unoriented_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// The RMS of unoriented_angle_deg(normals[i], truth(i)) over the i where use(i); 0 when none.
+template <class Truth, class Use>
+double rms_angle_deg(std::span<const Eigen::Vector3d> normals, Truth truth, Use use) {
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    if (!use(i)) continue;
+    const double e = unoriented_angle_deg(normals[i], truth(i));
+    s += e * e;
+    ++n;
+  }
+  return n ? std::sqrt(s / static_cast<double>(n)) : 0.0;
+}
+
+/// An analysis holding only the given one-rings (every other field at its default), for tests of
+/// what is built from the rings: the graph, the disks, the embedding's input check.
+PointAnalysis with_rings(const std::vector<std::vector<std::uint32_t>>& rings);
 
 /// A fresh, empty folder under the system temp dir, removed when the object dies.
 class TempDir {
