@@ -87,10 +87,19 @@ void add_speed_options(CLI::App* c, BenchOptions& bench, std::vector<std::string
 int run_params(bool markdown) {
   const AnalysisParams defaults;
   if (markdown) {
+    // A '|' inside a description (|q - d|) would end its table cell.
+    auto cell = [](const std::string& t) {
+      std::string out;
+      for (const char c : t) {
+        if (c == '|') out += '\\';
+        out += c;
+      }
+      return out;
+    };
     std::printf("| name | default | paper | meaning |\n|---|---|---|---|\n");
     for (const ParamInfo& i : describe_params(defaults))
       std::printf("| `%s` | `%s` | %s | %s |\n", i.name.c_str(), i.value.c_str(), i.section.c_str(),
-                  i.description.c_str());
+                  cell(i.description).c_str());
     return kOk;
   }
   std::printf("%-24s %-22s %-7s %s\n", "name", "default", "section", "meaning");

@@ -244,14 +244,16 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   }
 
   // Uncertain flat points: last, so that the planes weigh every other stage's normals; the
-  // noise stages' points keep their fits (docs/decisions.md, "Uncertain flat points").
+  // noise stages' points keep their fits. A gap jet's or slice normal may be replaced: leaving
+  // them out was measured to change nothing but one cell by 0.001 degrees (docs/decisions.md,
+  // "Uncertain flat points").
   std::size_t flat_planes = 0;
   if (params.flat_refit) {
     std::vector<std::uint8_t> skip(noise.refitted.empty() && low_noise.refitted.empty() ? 0 : m, 0);
     for (const auto* list : {&noise.refitted, &low_noise.refitted})
       for (const std::uint32_t i : *list) skip[i] = 1;
-    flat_planes = method::refit_uncertain_flat(index, merge.unique, u.shape, u.confidence, skip, u.normals, params,
-                                               part_of(control, 1.0, 1.0))
+    flat_planes = method::refit_uncertain_flat(index, merge.unique, u.shape, u.confidence, u.status, skip, u.normals,
+                                               params, part_of(control, 1.0, 1.0))
                       .size();
   }
 

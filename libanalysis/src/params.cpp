@@ -96,6 +96,7 @@ void AnalysisParams::validate() const {
   require(flat_refit_max_confidence >= 0 && flat_refit_max_confidence <= 1, "flat_refit_max_confidence", "in [0, 1]");
   require(flat_refit_k >= 3 && flat_refit_k <= 1000, "flat_refit_k", "in [3, 1000]");
   require(flat_refit_agreement > 0, "flat_refit_agreement", "> 0");
+  require(flat_refit_min_weight >= 2, "flat_refit_min_weight", ">= 2 (a plane through the point needs two more)");
   require(flat_refit_max_angle_deg > 0 && flat_refit_max_angle_deg <= 90, "flat_refit_max_angle_deg", "in (0, 90]");
   require(flat_refit_min_spread >= 0 && flat_refit_min_spread <= 1, "flat_refit_min_spread", "in [0, 1]");
   require(flat_refit_max_residual >= 0, "flat_refit_max_residual", ">= 0");

@@ -2,6 +2,7 @@
 // a low confidence takes the plane of its agreeing neighbours, where that plane is flat, spread
 // and close to its normal.
 
+#include "method/flat_refit.hpp"
 #include "onering/analysis/analyze.hpp"
 #include "onering/core/error.hpp"
 #include "onering/core/knn_index.hpp"
@@ -15,6 +16,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 namespace onering {
@@ -39,20 +41,30 @@ double mean_flat_error(const std::vector<Eigen::Vector3d>& normals, const std::v
   return n ? s / static_cast<double>(n) : 0.0;
 }
 
-TEST(FlatRefit, FandiskVerticesFlatPointsBeatTheWeightedSvd) {
-  // The bundled fandisk's vertices, as `bench noise` takes them at its clean step: long thin
-  // triangles beside the creases leave rings several degrees off on points labelled flat, where
-  // SVD with one round of normal-based weighting (the paper's baseline) is better. The truth:
-  // the mesh's area-weighted vertex normals.
+// The bundled fandisk's vertices, as `bench noise` takes them at its clean step, with the
+// mesh's area-weighted vertex normals as the truth.
+struct MeshVertices {
+  PointSet points;
+  std::vector<Eigen::Vector3d> truth;
+};
+MeshVertices fandisk_vertices() {
   const ReferenceSurface mesh =
       evaluation::normalised_mesh(read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / "fandisk.off"));
-  PointSet ps;
-  std::vector<Eigen::Vector3d> truth;
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
-    if (mesh.has_vertex_normal(v)) {
-      ps.positions.push_back(mesh.positions[v]);
-      truth.push_back(mesh.vertex_normals[v]);
+  MeshVertices v;
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
+    if (mesh.has_vertex_normal(i)) {
+      v.points.positions.push_back(mesh.positions[i]);
+      v.truth.push_back(mesh.vertex_normals[i]);
     }
+  return v;
+}
+
+TEST(FlatRefit, FandiskVerticesFlatPointsBeatTheWeightedSvd) {
+  // Long thin triangles beside the creases leave rings several degrees off on points labelled
+  // flat, where SVD with one round of normal-based weighting (the paper's baseline) is better.
+  // Measured: 0.76 degrees without the stage, 0.38 with it (1 135 planes), SVD+1 0.59.
+  const MeshVertices v = fandisk_vertices();
+  const PointSet& ps = v.points;
   AnalysisReport on_report;
   const PointAnalysis off = analyze(ps, stage(false));
   const PointAnalysis on = analyze(ps, stage(true), {}, &on_report);
@@ -62,48 +74,98 @@ TEST(FlatRefit, FandiskVerticesFlatPointsBeatTheWeightedSvd) {
   bp.reweight_rounds = 1;
   const std::vector<Eigen::Vector3d> svd1 = baseline_normals(ps.positions, compute_knn(index, bp.k), bp);
   // Scored on the classes without the stage, the same points for all three.
-  const double e_off = mean_flat_error(off.normals, truth, off.shape);
-  const double e_on = mean_flat_error(on.normals, truth, off.shape);
-  const double e_svd = mean_flat_error(svd1, truth, off.shape);
+  const double e_off = mean_flat_error(off.normals, v.truth, off.shape);
+  const double e_on = mean_flat_error(on.normals, v.truth, off.shape);
+  const double e_svd = mean_flat_error(svd1, v.truth, off.shape);
   EXPECT_GT(e_off, e_svd);  // the problem is there without the stage
   EXPECT_LT(e_on, 0.7 * e_off);
   EXPECT_LT(e_on, e_svd);
-  // Only normals of points labelled flat with a low confidence change.
+  // Only normals of points labelled flat with a low confidence change, each within the angle
+  // test and with its sign, and the report counts them.
   const AnalysisParams p;
+  std::size_t changed = 0;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (off.normals[i] != on.normals[i]) {
+      ++changed;
       EXPECT_EQ(off.shape[i], ShapeClass::Flat) << i;
+      EXPECT_EQ(off.status[i], PointStatus::Ok) << i;
       EXPECT_LT(off.confidence[i], p.flat_refit_max_confidence) << i;
       EXPECT_LT(test::unoriented_angle_deg(off.normals[i], on.normals[i]), p.flat_refit_max_angle_deg) << i;
       EXPECT_GT(off.normals[i].dot(on.normals[i]), 0) << i;  // the sign is kept
     }
+  // Some planes are bit for bit the ring's normal (faces along the axes), so at most.
+  EXPECT_LE(changed, on_report.flat_planes);
+  EXPECT_GT(changed, on_report.flat_planes / 2);
 }
 
-TEST(FlatRefit, ASliceOfPointsIsNotAPlane) {
-  // Contour slices of the bundled fandisk: where a point's agreeing neighbours lie on its own
-  // slice, their plane is undetermined across the slices, and the spread test keeps it out.
-  // Without it these 30 000 points went from 11.39 to 11.51 degrees RMS; with it, to 11.36.
+TEST(FlatRefit, SameNormalsOnOneAndTwoThreads) {
+  const MeshVertices v = fandisk_vertices();
+  RunControl one, two;
+  one.threads = 1;
+  two.threads = 2;
+  AnalysisReport report;
+  const PointAnalysis a = analyze(v.points, stage(true), one, &report);
+  const PointAnalysis b = analyze(v.points, stage(true), two);
+  ASSERT_GT(report.flat_planes, 0u);
+  EXPECT_EQ(a.normals, b.normals);
+}
+
+TEST(FlatRefit, ContourSlicesGetBetter) {
+  // Contour slices of the bundled fandisk, 30 000 points: 11.39 degrees RMS without the stage,
+  // 11.36 with it.
   const evaluation::MeshCase c =
       evaluation::make_mesh_case(evaluation::normalised_mesh(read_reference_surface(
                                      std::filesystem::path(ONERING_DATA_DIR) / "fandisk.off")),
                                  evaluation::MeshVariant::Contour, {.n = 30000, .seed = 3});
   const PointAnalysis off = analyze(c.points, stage(false));
   const PointAnalysis on = analyze(c.points, stage(true));
-  double sq_off = 0, sq_on = 0;
-  std::size_t changed = 0;
-  for (std::size_t i = 0; i < c.points.size(); ++i) {
-    sq_off += std::pow(test::unoriented_angle_deg(off.normals[i], c.truth[i]), 2);
-    sq_on += std::pow(test::unoriented_angle_deg(on.normals[i], c.truth[i]), 2);
-    changed += off.normals[i] != on.normals[i];
+  auto sum_sq = [&](const PointAnalysis& a) {
+    double s = 0;
+    for (std::size_t i = 0; i < c.points.size(); ++i) s += std::pow(test::unoriented_angle_deg(a.normals[i], c.truth[i]), 2);
+    return s;
+  };
+  EXPECT_NE(on.normals, off.normals);
+  EXPECT_LT(sum_sq(on), sum_sq(off));
+}
+
+TEST(FlatRefit, ThePointsOfOneSliceAreNotAPlane) {
+  // One contour slice's curve, z = x^2 / 2 in the plane y = 0, every point labelled flat with no
+  // confidence and a normal 17 degrees from y: the curve lies exactly in the plane y = 0, so a
+  // plane through it fits with no residual and passes the angle test, yet says nothing across
+  // the slices. Its points spread in one direction only, and the spread test refuses it.
+  std::vector<Eigen::Vector3d> pts;
+  for (int j = -12; j <= 12; ++j) {
+    const double x = 0.01 * j;
+    pts.emplace_back(x, 0, 0.5 * x * x);
   }
-  EXPECT_GT(changed, 0u);
-  EXPECT_LT(sq_on, sq_off);
+  const std::size_t m = pts.size();
+  const KnnIndex index(pts);
+  const std::vector<ShapeClass> shape(m, ShapeClass::Flat);
+  const std::vector<double> confidence(m, 0.0);
+  const std::vector<PointStatus> status(m, PointStatus::Ok);
+  const Eigen::Vector3d n = Eigen::Vector3d(0, 1, 0.3).normalized();
+  auto run = [&](double spread) {
+    AnalysisParams p;
+    p.flat_refit_min_spread = spread;
+    std::vector<Eigen::Vector3d> normals(m, n);
+    const auto refitted = method::refit_uncertain_flat(index, pts, shape, confidence, status, {}, normals, p, {});
+    return std::make_pair(refitted.size(), normals[12]);
+  };
+  const auto [kept, n_kept] = run(AnalysisParams{}.flat_refit_min_spread);
+  EXPECT_EQ(kept, 0u);
+  EXPECT_EQ(n_kept, n);
+  const auto [taken, n_taken] = run(0.0);  // without the test: the slice's own plane
+  EXPECT_EQ(taken, m);
+  EXPECT_LT(test::unoriented_angle_deg(n_taken, Eigen::Vector3d::UnitY()), 1e-6);
 }
 
 TEST(FlatRefit, ParametersAreChecked) {
   for (auto set : {+[](AnalysisParams& p) { p.flat_refit_max_confidence = 1.5; },
                    +[](AnalysisParams& p) { p.flat_refit_k = 2; },
                    +[](AnalysisParams& p) { p.flat_refit_agreement = 0; },
+                   +[](AnalysisParams& p) { p.flat_refit_min_weight = 1; },
+                   +[](AnalysisParams& p) { p.flat_refit_max_angle_deg = 91; },
+                   +[](AnalysisParams& p) { p.flat_refit_min_spread = 1.5; },
                    +[](AnalysisParams& p) { p.flat_refit_max_angle_deg = 0; },
                    +[](AnalysisParams& p) { p.flat_refit_min_spread = -0.1; },
                    +[](AnalysisParams& p) { p.flat_refit_max_residual = -1; }}) {

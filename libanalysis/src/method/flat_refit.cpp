@@ -17,7 +17,7 @@ namespace onering::method {
 
 namespace {
 
-// Per-thread room for the neighbours and their weights.
+// Per-thread, so that the loop over the points allocates nothing.
 struct Buffers {
   JetBuffers nearest;
   std::vector<double> weight;
@@ -28,12 +28,13 @@ struct Buffers {
 
 std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                                 std::span<const ShapeClass> shape, std::span<const double> confidence,
-                                                std::span<const std::uint8_t> skip, std::span<Eigen::Vector3d> normals,
-                                                const AnalysisParams& p, const RunControl& control) {
+                                                std::span<const PointStatus> status, std::span<const std::uint8_t> skip,
+                                                std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
+                                                const RunControl& control) {
   std::vector<std::uint32_t> refitted;
   const std::size_t m = points.size();
   const auto k = static_cast<std::size_t>(p.flat_refit_k);
-  if (!p.flat_refit || m < 4) return refitted;
+  if (!p.flat_refit) return refitted;
   const int threads = thread_count(control);
   std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
   for (auto& b : buf) b = std::make_unique<Buffers>(k);
@@ -41,13 +42,16 @@ std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span
   std::vector<Eigen::Vector3d> fitted(m);
   std::vector<std::uint8_t> take(m, 0);
   parallel_for(m, control, [&](std::size_t i, int t) {
-    if (shape[i] != ShapeClass::Flat || !(confidence[i] < p.flat_refit_max_confidence) || (!skip.empty() && skip[i]))
+    // A fallback's normal (no valid ring, degenerate neighbours) is no reference to weigh the
+    // neighbours by, and its status would no longer describe it.
+    if (shape[i] != ShapeClass::Flat || status[i] != PointStatus::Ok || !(confidence[i] < p.flat_refit_max_confidence) ||
+        (!skip.empty() && skip[i]))
       return;
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::size_t found = gather_nearest(index, points, static_cast<std::uint32_t>(i), k, b.nearest);
-    if (found < 3) return;
     const std::span<const Eigen::Vector3d> pts(b.nearest.pts.data(), found + 1);
-    // The normal-based weights, against the point's own normal (its own weight is 1).
+    // Weighted by agreement with the point's own normal, so that a crease's other face, whose
+    // points a plane through both faces would average in, hardly counts.
     b.weight[0] = 1;
     double total = 1;
     Eigen::Vector3d centroid = pts[0];
@@ -57,6 +61,10 @@ std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span
       total += b.weight[j];
       centroid += b.weight[j] * pts[j];
     }
+    // Three points always fit a plane: the residual test means something only with more agreeing
+    // neighbours than that (beside a crease whose other face holds nearly all of them, the ring
+    // stays).
+    if (total - 1 < p.flat_refit_min_weight) return;
     centroid /= total;
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (std::size_t j = 0; j <= found; ++j) {

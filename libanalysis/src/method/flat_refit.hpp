@@ -19,15 +19,17 @@
 
 namespace onering::method {
 
-/// The stage (params flat_refit_*, documented in params.hpp): every point labelled flat whose
-/// confidence is below flat_refit_max_confidence and whose `skip` flag is 0 takes the plane of
-/// its flat_refit_k nearest, weighted by the agreement of their normals with its own, signed as
-/// before, when the plane passes the three tests of params.hpp. Every plane is fitted from the
-/// normals as they were on entry, so the result does not depend on the order or the thread
-/// count. Returns the refitted points, ascending.
+/// The stage (params flat_refit_*, documented in params.hpp): every point labelled flat, with
+/// status Ok, a confidence below flat_refit_max_confidence and a `skip` flag of 0 (`skip` empty:
+/// none skipped) takes the plane of its flat_refit_k nearest, weighted by the agreement of their
+/// normals with its own, signed as before, when the neighbours' weights sum to at least
+/// flat_refit_min_weight and the plane passes the three tests of params.hpp. Every plane is
+/// fitted from the normals as they were on entry, so the result does not depend on the order or
+/// the thread count. Returns the refitted points, ascending.
 std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                                 std::span<const ShapeClass> shape, std::span<const double> confidence,
-                                                std::span<const std::uint8_t> skip, std::span<Eigen::Vector3d> normals,
-                                                const AnalysisParams& p, const RunControl& control);
+                                                std::span<const PointStatus> status, std::span<const std::uint8_t> skip,
+                                                std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
+                                                const RunControl& control);
 
 }  // namespace onering::method

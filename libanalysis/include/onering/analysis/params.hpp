@@ -329,16 +329,19 @@ struct AnalysisParams {
   /// or on a mesh's long thin triangles) can keep a ring normal several degrees off, where a
   /// plane over its flat_refit_k nearest that counts only the neighbours whose normals agree
   /// with its own is exact. Each neighbour j weighs exp(-((1 - |n . n_j|) / flat_refit_agreement)^2)
-  /// (the normal-based weighting of Vanco & Brunnett that the paper's baselines use); the plane
-  /// is taken, signed as before, when it lies within flat_refit_max_angle_deg of the point's
-  /// normal, its weighted points spread in two directions (middle over largest eigenvalue at
-  /// least flat_refit_min_spread: not along one contour slice), and their RMS distance to it is
-  /// at most flat_refit_max_residual of the spacing (the part is flat at this scale). The noise
-  /// stages' points are left alone.
+  /// (the normal-based weighting of Vanco & Brunnett that the paper's baselines use), the point
+  /// itself 1; with less than flat_refit_min_weight of neighbours' weight the ring stays. The
+  /// plane is taken, signed as before, when it lies within flat_refit_max_angle_deg of the
+  /// point's normal, its weighted points spread in two directions (middle over largest
+  /// eigenvalue at least flat_refit_min_spread: not along one contour slice), and their RMS
+  /// distance to it is at most flat_refit_max_residual of the spacing (the part is flat at this
+  /// scale). The noise stages' points and the fallbacks (status other than Ok) are left alone.
+  /// analyze() only: a single neighbourhood has no neighbours' normals.
   bool flat_refit = true;
   double flat_refit_max_confidence = 0.2;
   int flat_refit_k = 25;
   double flat_refit_agreement = 0.1;
+  double flat_refit_min_weight = 3;
   double flat_refit_max_angle_deg = 30;
   double flat_refit_min_spread = 0.1;
   double flat_refit_max_residual = 0.03;
