@@ -217,15 +217,15 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   }
 
   // The later stages leave the points whose normal either noise stage already replaced.
-  auto unflag_refitted = [&](std::vector<std::uint8_t>& flags) {
+  auto mark_refitted = [&](std::vector<std::uint8_t>& flags, std::uint8_t value) {
     for (const auto* list : {&noise.refitted, &low_noise.refitted})
-      for (const std::uint32_t i : *list) flags[i] = 0;
+      for (const std::uint32_t i : *list) flags[i] = value;
   };
 
   // Rings across a gap: where the noise refit did not already give a jet's normal.
   std::size_t gap_jets = 0;
   if (!gap.empty()) {
-    unflag_refitted(gap);
+    mark_refitted(gap, 0);
     for (const std::uint32_t i : method::fit_gap_jets(index, merge.unique, flagged(gap), u.normals, params,
                                                       part_of(control, 1.0, 1.0))) {
       ++gap_jets;
@@ -237,7 +237,7 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   // jet has replaced its normal since).
   std::size_t slice_normals = 0;
   if (!one_slice.empty()) {
-    unflag_refitted(one_slice);
+    mark_refitted(one_slice, 0);
     slice_normals =
         method::fit_slice_normals(index, merge.unique, flagged(one_slice), u.normals, params, part_of(control, 1.0, 1.0))
             .size();
@@ -249,9 +249,8 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   // "Uncertain flat points").
   std::size_t flat_planes = 0;
   if (params.flat_refit) {
-    std::vector<std::uint8_t> skip(noise.refitted.empty() && low_noise.refitted.empty() ? 0 : m, 0);
-    for (const auto* list : {&noise.refitted, &low_noise.refitted})
-      for (const std::uint32_t i : *list) skip[i] = 1;
+    std::vector<std::uint8_t> skip(m, 0);
+    mark_refitted(skip, 1);
     flat_planes = method::refit_uncertain_flat(index, merge.unique, u.shape, u.confidence, u.status, skip, u.normals,
                                                params, part_of(control, 1.0, 1.0))
                       .size();
