@@ -24,6 +24,7 @@ onering_add_library(onering_analysis analysis
   src/method/final_choice.cpp
   src/method/adaptive_retry.cpp
   src/method/misfit_fallback.cpp
+  src/method/local_fit.cpp
   src/method/noise_refit.cpp
   src/method/low_noise.cpp
   src/method/gap_jet.cpp

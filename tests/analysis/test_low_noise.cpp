@@ -2,7 +2,7 @@
 // percent of the spacing, too weak for the noise gate, has its smooth points refitted over their
 // agreeing neighbours; clean clouds, and clean clouds with fine detail, are left alone.
 
-#include "method/noise_refit.hpp"
+#include "method/local_fit.hpp"
 #include "onering/analysis/analyze.hpp"
 #include "onering/core/error.hpp"
 

@@ -6,7 +6,7 @@
 #include "onering/analysis/analyze.hpp"
 #include "onering/evaluation/synthetic.hpp"
 
-#include "method/noise_refit.hpp"
+#include "method/local_fit.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 
 #include "flat_refit.hpp"
 
-#include "noise_refit.hpp"
+#include "local_fit.hpp"
 #include "onering/analysis/local_frame.hpp"
 #include "onering/core/parallel_for.hpp"
 
@@ -31,10 +31,9 @@ std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span
                                                 std::span<const PointStatus> status, std::span<const std::uint8_t> skip,
                                                 std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
                                                 const RunControl& control) {
-  std::vector<std::uint32_t> refitted;
   const std::size_t m = points.size();
   const auto k = static_cast<std::size_t>(p.flat_refit_k);
-  if (!p.flat_refit) return refitted;
+  if (!p.flat_refit) return {};
   const int threads = thread_count(control);
   std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
   for (auto& b : buf) b = std::make_unique<Buffers>(k);
@@ -83,12 +82,7 @@ std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span
     fitted[i] = on_side_of(n, normals[i]);
     take[i] = 1;
   });
-  for (std::size_t i = 0; i < m; ++i)
-    if (take[i]) {
-      normals[i] = fitted[i];
-      refitted.push_back(static_cast<std::uint32_t>(i));
-    }
-  return refitted;
+  return take_fitted(take, fitted, normals);
 }
 
 }  // namespace onering::method

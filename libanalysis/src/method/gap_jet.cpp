@@ -2,7 +2,7 @@
 
 #include "gap_jet.hpp"
 
-#include "noise_refit.hpp"
+#include "local_fit.hpp"
 
 #include "onering/analysis/local_frame.hpp"
 #include "onering/core/parallel_for.hpp"

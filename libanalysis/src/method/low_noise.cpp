@@ -2,7 +2,7 @@
 
 #include "low_noise.hpp"
 
-#include "noise_refit.hpp"
+#include "local_fit.hpp"
 #include "onering/analysis/local_frame.hpp"
 #include "onering/core/parallel_for.hpp"
 
@@ -127,11 +127,7 @@ LowNoiseReport refit_slightly_noisy(const KnnIndex& index, std::span<const Eigen
     fitted[i] = on_side_of(n, normals[i]);
     take[i] = 1;
   });
-  for (std::size_t i = 0; i < m; ++i)
-    if (take[i]) {
-      normals[i] = fitted[i];
-      rep.refitted.push_back(static_cast<std::uint32_t>(i));
-    }
+  rep.refitted = take_fitted(take, fitted, normals);
   return rep;
 }
 

@@ -10,7 +10,7 @@
 
 #include "search_state.hpp"
 
-#include "noise_refit.hpp"
+#include "local_fit.hpp"
 
 #include "onering/analysis/local_frame.hpp"
 

@@ -6,6 +6,7 @@
 // shapes, redecide_smooth_shape). Clean points are not touched: on clean data
 // the analysis' results are the same bytes as without this stage (docs/decisions.md, "Noise").
 
+#include "local_fit.hpp"
 #include "onering/analysis/params.hpp"
 #include "onering/analysis/analyze.hpp"
 #include "onering/analysis/neighbourhood.hpp"
@@ -21,46 +22,6 @@
 
 namespace onering::method {
 
-/// A jet fit of one neighbourhood: the point and its nearest neighbours, nearest first.
-struct JetFit {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit normal of the fitted height field at the point
-  /// The normal of the fit's (weighted) PCA plane, the frame the height field is fitted in.
-  Eigen::Vector3d plane_normal = Eigen::Vector3d::UnitZ();
-  double residual = 0;  ///< RMS height residual, sqrt(SSR / (n - 6)) (weighted: sqrt(WSSR / sum w * n / (n - 6)))
-  bool ok = false;      ///< false for fewer than 7 points or a degenerate (collinear, coincident) set
-  /// With `conditioning` asked for: the smallest eigenvalue of the fit's normal equations scaled
-  /// to unit diagonal (1 for orthogonal columns, 0 when the samples cannot tell two of the six
-  /// coefficients apart, as on two contour slices); else 0.
-  double conditioning = 0;
-};
-
-/// Per-thread buffers of the stages that fit jets over a point's nearest in the cloud (the noise
-/// refit, the jets across gaps): room for k neighbours, the point itself first in `pts`, and
-/// one value per point for the medians of the noise stage.
-struct JetBuffers {
-  std::vector<std::uint32_t> idx;
-  std::vector<double> d2;
-  std::vector<Eigen::Vector3d> pts;
-  std::vector<float> values;
-  explicit JetBuffers(std::size_t k) : idx(k), d2(k), pts(k + 1), values(k + 1) {}
-};
-
-/// Fills b.pts with point i, then its nearest neighbours (at most k, nearest first; b.idx and
-/// b.d2 with their indices and squared distances) and returns how many neighbours were found.
-std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3d> points, std::uint32_t i,
-                           std::size_t k, JetBuffers& b);
-
-/// Fits z = a x^2 + b xy + c y^2 + d x + e y + f in the PCA frame of `pts` (pts[0] = the point),
-/// by least squares; `weighted`: with Epanechnikov weights 1 - (d / R)^2 of the distance d to the
-/// point, R just beyond the farthest point (frame and fit both weighted). `extra`: empty, or one
-/// more weight per point of `pts`, multiplied in (the low-noise stage's agreement of normals).
-JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false, bool conditioning = false,
-               std::span<const double> extra = {});
-
-/// The point spacing of the gate and the slight-noise stage: the mean distance from pts[0] (the
-/// point) to the next six points of `pts` (its nearest, nearest first), or to all of them when
-/// there are fewer; 0 when there are none.
-double point_spacing(std::span<const Eigen::Vector3d> pts);
 /// The gate statistic of one point: the jet residual over the point and its `gate_k` nearest
 /// neighbours, divided by the point spacing (the mean distance to the 6 nearest). About 0.01 on
 /// clean samples of smooth or sharp surfaces, 0.2 and above once the noise is a fifth of the
