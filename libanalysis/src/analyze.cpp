@@ -251,8 +251,10 @@ PointAnalysis analyze(const PointSet& points, const AnalysisParams& params, cons
   if (params.flat_refit) {
     std::vector<std::uint8_t> skip(m, 0);
     mark_refitted(skip, 1);
+    // The slight-noise stage's figure: where it found noise, the planes' points lie off them by it.
+    const double cloud_noise = low_noise.ran ? low_noise.gate_median : 0.0;
     flat_planes = method::refit_uncertain_flat(index, merge.unique, u.shape, u.confidence, u.status, skip, u.normals,
-                                               params, part_of(control, 1.0, 1.0))
+                                               cloud_noise, params, part_of(control, 1.0, 1.0))
                       .size();
   }
 

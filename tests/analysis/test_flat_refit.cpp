@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -25,6 +26,14 @@ namespace {
 AnalysisParams stage(bool on) {
   AnalysisParams p;
   p.flat_refit = on;
+  return p;
+}
+
+// The stage's clean path: to the slight-noise stage, fandisk.off's coordinates, rounded to four
+// decimals, are noise (median gate 0.0017), and the planes' tests then allow for it.
+AnalysisParams clean_path(bool on) {
+  AnalysisParams p = stage(on);
+  p.low_noise_refit = false;
   return p;
 }
 
@@ -47,13 +56,19 @@ struct MeshVertices {
   PointSet points;
   std::vector<Eigen::Vector3d> truth;
 };
-MeshVertices fandisk_vertices() {
+// `sigma`: Gaussian noise per coordinate, as a fraction of the mean edge length (bench noise).
+MeshVertices fandisk_vertices(double sigma = 0, unsigned seed = 1) {
   const ReferenceSurface mesh =
       evaluation::normalised_mesh(read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / "fandisk.off"));
   MeshVertices v;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma * mesh.mean_edge_length());
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
     if (mesh.has_vertex_normal(i)) {
-      v.points.positions.push_back(mesh.positions[i]);
+      Eigen::Vector3d q = mesh.positions[i];
+      if (sigma > 0)
+        for (int c = 0; c < 3; ++c) q[c] += noise(rng);
+      v.points.positions.push_back(q);
       v.truth.push_back(mesh.vertex_normals[i]);
     }
   return v;
@@ -66,8 +81,8 @@ TEST(FlatRefit, FandiskVerticesFlatPointsBeatTheWeightedSvd) {
   const MeshVertices v = fandisk_vertices();
   const PointSet& ps = v.points;
   AnalysisReport on_report;
-  const PointAnalysis off = analyze(ps, stage(false));
-  const PointAnalysis on = analyze(ps, stage(true), {}, &on_report);
+  const PointAnalysis off = analyze(ps, clean_path(false));
+  const PointAnalysis on = analyze(ps, clean_path(true), {}, &on_report);
   EXPECT_GT(on_report.flat_planes, 500u);
   const KnnIndex index(ps.positions);
   BaselineParams bp;
@@ -96,6 +111,51 @@ TEST(FlatRefit, FandiskVerticesFlatPointsBeatTheWeightedSvd) {
   // Some planes are bit for bit the ring's normal (faces along the axes), so at most.
   EXPECT_LE(changed, on_report.flat_planes);
   EXPECT_GT(changed, on_report.flat_planes / 2);
+}
+
+TEST(FlatRefit, UnderSlightNoiseThePlanesAllowForItAndTakeOtherSmoothLabelsToo) {
+  // fandisk's vertices under noise of 8% of the edge length (bench noise --step 0.02, step 4):
+  // the planes' points lie off them by the noise, and the noise labels flat points beside the
+  // creases ridge. Measured: 2.00 degrees mean on the clean analysis' flat points with the
+  // clean path's tests alone, 1.77 with the noise allowed for, 1.57 with the other smooth labels
+  // too; SVD+1 1.59 on the same points.
+  const MeshVertices clean = fandisk_vertices();
+  const std::vector<ShapeClass> classes = analyze(clean.points, AnalysisParams{}).shape;
+  const MeshVertices v = fandisk_vertices(0.08);
+  AnalysisParams before;
+  before.flat_refit_noise_residual = 0;
+  before.flat_refit_smooth_under_noise = false;
+  AnalysisParams noise_only = before;
+  noise_only.flat_refit_noise_residual = AnalysisParams{}.flat_refit_noise_residual;
+  AnalysisReport report;
+  const PointAnalysis a = analyze(v.points, before);
+  const PointAnalysis b = analyze(v.points, noise_only);
+  const PointAnalysis c = analyze(v.points, AnalysisParams{}, {}, &report);
+  ASSERT_TRUE(report.low_noise_ran);  // the slight-noise stage found noise, and said how much
+  const double e_a = mean_flat_error(a.normals, v.truth, classes);
+  const double e_b = mean_flat_error(b.normals, v.truth, classes);
+  const double e_c = mean_flat_error(c.normals, v.truth, classes);
+  EXPECT_LT(e_b, e_a - 0.05);
+  EXPECT_LT(e_c, e_b - 0.05);
+  // The points that change between b and c are the low-confidence points of other smooth labels.
+  std::size_t other_labels = 0;
+  for (std::size_t i = 0; i < v.points.size(); ++i)
+    if (b.normals[i] != c.normals[i]) {
+      EXPECT_TRUE(is_smooth(b.shape[i])) << i;
+      EXPECT_LT(b.confidence[i], AnalysisParams{}.flat_refit_max_confidence) << i;
+      if (b.shape[i] != ShapeClass::Flat) ++other_labels;
+    }
+  EXPECT_GT(other_labels, 50u);
+}
+
+TEST(FlatRefit, CleanCloudsIgnoreTheNoiseOptions) {
+  // Without noise found, the planes' tests and candidates are the clean path's, whatever the
+  // noise options say.
+  const MeshVertices v = fandisk_vertices();
+  AnalysisParams p = clean_path(true), q = p;
+  q.flat_refit_noise_residual = 100;
+  q.flat_refit_smooth_under_noise = false;
+  EXPECT_EQ(analyze(v.points, p).normals, analyze(v.points, q).normals);
 }
 
 TEST(FlatRefit, SameNormalsOnOneAndTwoThreads) {
@@ -148,7 +208,7 @@ TEST(FlatRefit, ThePointsOfOneSliceAreNotAPlane) {
     AnalysisParams p;
     p.flat_refit_min_spread = spread;
     std::vector<Eigen::Vector3d> normals(m, n);
-    const auto refitted = method::refit_uncertain_flat(index, pts, shape, confidence, status, {}, normals, p, {});
+    const auto refitted = method::refit_uncertain_flat(index, pts, shape, confidence, status, {}, normals, 0.0, p, {});
     return std::make_pair(refitted.size(), normals[12]);
   };
   const auto [kept, n_kept] = run(AnalysisParams{}.flat_refit_min_spread);
@@ -168,7 +228,8 @@ TEST(FlatRefit, ParametersAreChecked) {
                    +[](AnalysisParams& p) { p.flat_refit_min_spread = 1.5; },
                    +[](AnalysisParams& p) { p.flat_refit_max_angle_deg = 0; },
                    +[](AnalysisParams& p) { p.flat_refit_min_spread = -0.1; },
-                   +[](AnalysisParams& p) { p.flat_refit_max_residual = -1; }}) {
+                   +[](AnalysisParams& p) { p.flat_refit_max_residual = -1; },
+                   +[](AnalysisParams& p) { p.flat_refit_noise_residual = -1; }}) {
     AnalysisParams p;
     set(p);
     EXPECT_THROW(p.validate(), ParameterError);

@@ -29,8 +29,8 @@ struct Buffers {
 std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                                 std::span<const ShapeClass> shape, std::span<const double> confidence,
                                                 std::span<const PointStatus> status, std::span<const std::uint8_t> skip,
-                                                std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
-                                                const RunControl& control) {
+                                                std::span<Eigen::Vector3d> normals, double noise,
+                                                const AnalysisParams& p, const RunControl& control) {
   const std::size_t m = points.size();
   const auto k = static_cast<std::size_t>(p.flat_refit_k);
   if (!p.flat_refit) return {};
@@ -38,12 +38,17 @@ std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span
   std::vector<std::unique_ptr<Buffers>> buf(static_cast<std::size_t>(threads));
   for (auto& b : buf) b = std::make_unique<Buffers>(k);
   const double cos_max = std::cos(p.flat_refit_max_angle_deg * std::numbers::pi / 180);
+  // Under noise a flat point beside a crease often gets another smooth label, of low confidence
+  // too (docs/decisions.md, "Uncertain flat points"): the plane's tests decide.
+  const bool smooth_too = noise > 0 && p.flat_refit_smooth_under_noise;
+  // The noise's RMS distance adds to the bias allowed on clean data in quadrature.
+  const double max_residual = std::hypot(p.flat_refit_max_residual, p.flat_refit_noise_residual * std::max(noise, 0.0));
   std::vector<Eigen::Vector3d> fitted(m);
   std::vector<std::uint8_t> take(m, 0);
   parallel_for(m, control, [&](std::size_t i, int t) {
     // A fallback's normal (no valid ring, degenerate neighbours) is no reference to weigh the
     // neighbours by, and its status would no longer describe it.
-    if (shape[i] != ShapeClass::Flat || status[i] != PointStatus::Ok || !(confidence[i] < p.flat_refit_max_confidence) ||
+    if (!(shape[i] == ShapeClass::Flat || (smooth_too && is_smooth(shape[i]))) || status[i] != PointStatus::Ok || !(confidence[i] < p.flat_refit_max_confidence) ||
         (!skip.empty() && skip[i]))
       return;
     Buffers& b = *buf[static_cast<std::size_t>(t)];
@@ -76,7 +81,7 @@ std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span
     // Spread in two directions (not the points of one contour slice), flat at this scale.
     if (!(ev(2) > 0) || ev(1) < p.flat_refit_min_spread * ev(2)) return;
     const double h = point_spacing(pts);
-    if (!(h > 0) || std::sqrt(std::max(ev(0), 0.0) / total) > p.flat_refit_max_residual * h) return;
+    if (!(h > 0) || std::sqrt(std::max(ev(0), 0.0) / total) > max_residual * h) return;
     const Eigen::Vector3d n = eig.eigenvectors().col(0);
     if (std::abs(n.dot(normals[i])) < cos_max) return;
     fitted[i] = on_side_of(n, normals[i]);

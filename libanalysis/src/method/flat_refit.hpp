@@ -23,13 +23,15 @@ namespace onering::method {
 /// status Ok, a confidence below flat_refit_max_confidence and a `skip` flag of 0 (`skip` empty:
 /// none skipped) takes the plane of its flat_refit_k nearest, weighted by the agreement of their
 /// normals with its own, signed as before, when the neighbours' weights sum to at least
-/// flat_refit_min_weight and the plane passes the three tests of params.hpp. Every plane is
+/// flat_refit_min_weight and the plane passes the three tests of params.hpp; `noise` is the
+/// cloud's noise in spacings (the slight-noise stage's median gate value where that stage found
+/// noise, else 0), which widens the residual test. Every plane is
 /// fitted from the normals as they were on entry, so the result does not depend on the order or
 /// the thread count. Returns the refitted points, ascending.
 std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span<const Eigen::Vector3d> points,
                                                 std::span<const ShapeClass> shape, std::span<const double> confidence,
                                                 std::span<const PointStatus> status, std::span<const std::uint8_t> skip,
-                                                std::span<Eigen::Vector3d> normals, const AnalysisParams& p,
-                                                const RunControl& control);
+                                                std::span<Eigen::Vector3d> normals, double noise,
+                                                const AnalysisParams& p, const RunControl& control);
 
 }  // namespace onering::method

@@ -307,9 +307,12 @@ struct AnalysisParams {
   /// residuals over low_noise_scale_k and noise_gate_k neighbours (noise_scale_samples points
   /// spread by index) is at most low_noise_scale_ratio: noise leaves the same residual at both
   /// sizes, a surface's own detail grows with the size (1.65-2.2 on every clean cloud measured,
-  /// 1.06-1.19 under noise).
+  /// 1.06-1.19 under noise). The floor only keeps out exact data, whose residuals are rounding:
+  /// coordinates rounded to a few decimals are noise too (fandisk.off's four give 0.0017), and
+  /// the ratio test tells detail from noise at any level (stop 33: 0.02 before, which left noise
+  /// of 1% of the spacing to 5-6-point rings).
   bool low_noise_refit = true;
-  double low_noise_gate_min = 0.02;
+  double low_noise_gate_min = 0.001;
   int low_noise_scale_k = 24;
   double low_noise_scale_ratio = 1.3;
   /// Each smooth point then takes a fit over its low_noise_k nearest, weighted by distance
@@ -335,8 +338,14 @@ struct AnalysisParams {
   /// point's normal, its weighted points spread in two directions (middle over largest
   /// eigenvalue at least flat_refit_min_spread: not along one contour slice), and their RMS
   /// distance to it is at most flat_refit_max_residual of the spacing (the part is flat at this
-  /// scale). The noise stages' points and the fallbacks (status other than Ok) are left alone.
-  /// analyze() only: a single neighbourhood has no neighbours' normals.
+  /// scale). On a slightly noisy cloud (the slight-noise stage found noise, not detail) the
+  /// points also lie off the plane by the noise: the limit is then sqrt(flat_refit_max_residual^2
+  /// + (flat_refit_noise_residual x the cloud's median gate value)^2), the bias allowed on clean
+  /// data and the noise's RMS added in quadrature; and with flat_refit_smooth_under_noise a point
+  /// labelled ridge, bowl or saddle below that confidence is a candidate too (noise gives flat
+  /// points beside a crease those labels). The noise stages' points and the fallbacks
+  /// (status other than Ok) are left alone. analyze() only: a single neighbourhood has no
+  /// neighbours' normals.
   bool flat_refit = true;
   double flat_refit_max_confidence = 0.2;
   int flat_refit_k = 25;
@@ -345,6 +354,8 @@ struct AnalysisParams {
   double flat_refit_max_angle_deg = 30;
   double flat_refit_min_spread = 0.1;
   double flat_refit_max_residual = 0.03;
+  double flat_refit_noise_residual = 3;
+  bool flat_refit_smooth_under_noise = true;
 
   // --- Randomness (section 4.2 importance sampling) ----------------------------------------------
   /// The generator of point i is seeded from (seed, i): results do not depend on thread count.
