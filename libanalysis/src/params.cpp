@@ -99,8 +99,10 @@ void AnalysisParams::validate() const {
   require(flat_refit_min_weight >= 2, "flat_refit_min_weight", ">= 2 (a plane through the point needs two more)");
   require(flat_refit_max_angle_deg > 0 && flat_refit_max_angle_deg <= 90, "flat_refit_max_angle_deg", "in (0, 90]");
   require(flat_refit_min_spread >= 0 && flat_refit_min_spread <= 1, "flat_refit_min_spread", "in [0, 1]");
-  require(flat_refit_max_residual >= 0, "flat_refit_max_residual", ">= 0");
-  require(flat_refit_noise_residual >= 0, "flat_refit_noise_residual", ">= 0");
+  require(flat_refit_max_residual >= 0 && std::isfinite(flat_refit_max_residual), "flat_refit_max_residual",
+          ">= 0 and finite");
+  require(flat_refit_noise_residual >= 0 && std::isfinite(flat_refit_noise_residual), "flat_refit_noise_residual",
+          ">= 0 and finite");
   require(confidence_noise_scale > 0, "confidence_noise_scale", "> 0");
   require(confidence_ring_scale > 0, "confidence_ring_scale", "> 0");
 }

@@ -318,7 +318,7 @@ const std::vector<Field>& fields() {
       bool_field("flat_refit", "-",
                  "refit uncertain flat points by a plane weighted by their neighbours' agreement (true/false)",
                  &AnalysisParams::flat_refit),
-      real_field("flat_refit_max_confidence", "-", "... points labelled flat with a confidence below this",
+      real_field("flat_refit_max_confidence", "-", "... points labelled flat (under slight noise: any smooth label) with a confidence below this",
                  &AnalysisParams::flat_refit_max_confidence),
       int_field("flat_refit_k", "-", "neighbours of the plane", &AnalysisParams::flat_refit_k),
       real_field("flat_refit_agreement", "-", "a neighbour weighs exp(-((1 - abs(n . n_j)) / this)^2)",

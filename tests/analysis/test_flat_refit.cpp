@@ -12,11 +12,14 @@
 
 #include "test_support.hpp"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <numbers>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -95,6 +98,9 @@ TEST(FlatRefit, FandiskVerticesFlatPointsBeatTheWeightedSvd) {
   EXPECT_GT(e_off, e_svd);  // the problem is there without the stage
   EXPECT_LT(e_on, 0.7 * e_off);
   EXPECT_LT(e_on, e_svd);
+  // With the defaults the slight-noise stage takes the rounding of fandisk.off's coordinates for
+  // the noise it is, and the two stages together stay below SVD+1 too.
+  EXPECT_LT(mean_flat_error(analyze(ps, AnalysisParams{}).normals, v.truth, off.shape), e_svd);
   // Only normals of points labelled flat with a low confidence change, each within the angle
   // test and with its sign, and the report counts them.
   const AnalysisParams p;
@@ -137,25 +143,74 @@ TEST(FlatRefit, UnderSlightNoiseThePlanesAllowForItAndTakeOtherSmoothLabelsToo) 
   const double e_c = mean_flat_error(c.normals, v.truth, classes);
   EXPECT_LT(e_b, e_a - 0.05);
   EXPECT_LT(e_c, e_b - 0.05);
-  // The points that change between b and c are the low-confidence points of other smooth labels.
+  // The points that change between b and c are low-confidence points of the other smooth
+  // labels, which keep those labels.
   std::size_t other_labels = 0;
   for (std::size_t i = 0; i < v.points.size(); ++i)
     if (b.normals[i] != c.normals[i]) {
-      EXPECT_TRUE(is_smooth(b.shape[i])) << i;
+      EXPECT_TRUE(is_smooth(b.shape[i]) && b.shape[i] != ShapeClass::Flat) << i;
+      EXPECT_EQ(b.shape[i], c.shape[i]) << i;
       EXPECT_LT(b.confidence[i], AnalysisParams{}.flat_refit_max_confidence) << i;
-      if (b.shape[i] != ShapeClass::Flat) ++other_labels;
+      ++other_labels;
     }
   EXPECT_GT(other_labels, 50u);
 }
 
-TEST(FlatRefit, CleanCloudsIgnoreTheNoiseOptions) {
-  // Without noise found, the planes' tests and candidates are the clean path's, whatever the
-  // noise options say.
-  const MeshVertices v = fandisk_vertices();
-  AnalysisParams p = clean_path(true), q = p;
-  q.flat_refit_noise_residual = 100;
-  q.flat_refit_smooth_under_noise = false;
-  EXPECT_EQ(analyze(v.points, p).normals, analyze(v.points, q).normals);
+TEST(FlatRefit, CleanDetailIgnoresTheNoiseOptions) {
+  // A clean height field with bumps four spacings across, gently tilted: its gate values look
+  // like slight noise, but the slight-noise stage's ratio test says detail, and the planes'
+  // tests and candidates stay the clean path's whatever the noise options say.
+  PointSet ps;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::size_t n = 20000;
+  const double h = 1.0 / std::sqrt(static_cast<double>(n)), wave = 4 * h, amplitude = 0.3 * h;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = u(rng), y = u(rng);
+    ps.positions.emplace_back(x, y, 0.1 * x + amplitude * std::sin(2 * std::numbers::pi * x / wave) *
+                                                  std::sin(2 * std::numbers::pi * y / wave));
+  }
+  AnalysisReport report;
+  AnalysisParams q;
+  q.flat_refit_noise_residual = 100;  // with noise named, this would take nearly every candidate
+  const PointAnalysis a = analyze(ps, AnalysisParams{}, {}, &report);
+  ASSERT_GE(report.low_noise_gate_median, AnalysisParams{}.low_noise_gate_min) << "the case must look like slight noise";
+  ASSERT_FALSE(report.low_noise_ran);
+  std::size_t candidates = 0;  // low-confidence smooth points, which the noise options would reach
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (is_smooth(a.shape[i]) && a.status[i] == PointStatus::Ok && a.confidence[i] < q.flat_refit_max_confidence)
+      ++candidates;
+  ASSERT_GT(candidates, 100u);
+  EXPECT_EQ(a.normals, analyze(ps, q).normals);
+}
+
+TEST(FlatRefit, TheResidualTestAllowsForTheNoiseItIsGiven) {
+  // A plane whose points lie off it by noise of 5% of the spacing (RMS), every point labelled
+  // flat with no confidence and a normal 10 degrees off: on the clean path (noise 0) the
+  // residual test refuses the plane, with the noise named it is taken. The noise is in
+  // spacings, as the gate's.
+  std::vector<Eigen::Vector3d> pts;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int side = 40;
+  const double h = 0.01;  // a square grid: the six nearest are at h, h, h, h, 1.41 h, 1.41 h
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) pts.emplace_back(h * i, h * j, 0.05 * h * g(rng));
+  const std::size_t m = pts.size();
+  const KnnIndex index(pts);
+  const std::vector<ShapeClass> shape(m, ShapeClass::Flat);
+  const std::vector<double> confidence(m, 0.0);
+  const std::vector<PointStatus> status(m, PointStatus::Ok);
+  const Eigen::Vector3d tilted = Eigen::AngleAxisd(10 * std::numbers::pi / 180, Eigen::Vector3d::UnitX()) *
+                                 Eigen::Vector3d::UnitZ();
+  auto taken = [&](double noise) {
+    std::vector<Eigen::Vector3d> normals(m, tilted);
+    return method::refit_uncertain_flat(index, pts, shape, confidence, status, {}, normals, noise, AnalysisParams{}, {})
+        .size();
+  };
+  EXPECT_LT(taken(0.0), m / 10);
+  EXPECT_LT(taken(std::numeric_limits<double>::quiet_NaN()), m / 10);  // no figure: the clean path
+  EXPECT_GT(taken(0.05), m * 9 / 10);
 }
 
 TEST(FlatRefit, SameNormalsOnOneAndTwoThreads) {

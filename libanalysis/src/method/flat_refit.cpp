@@ -39,17 +39,19 @@ std::vector<std::uint32_t> refit_uncertain_flat(const KnnIndex& index, std::span
   for (auto& b : buf) b = std::make_unique<Buffers>(k);
   const double cos_max = std::cos(p.flat_refit_max_angle_deg * std::numbers::pi / 180);
   // Under noise a flat point beside a crease often gets another smooth label, of low confidence
-  // too (docs/decisions.md, "Uncertain flat points"): the plane's tests decide.
+  // too (docs/decisions.md, "Slight noise and the flat planes"): the plane's tests decide. Such a
+  // point keeps its label, e_s and confidence, as every point of this stage does.
+  if (!std::isfinite(noise) || noise < 0) noise = 0;  // no figure: the clean path
   const bool smooth_too = noise > 0 && p.flat_refit_smooth_under_noise;
   // The noise's RMS distance adds to the bias allowed on clean data in quadrature.
-  const double max_residual = std::hypot(p.flat_refit_max_residual, p.flat_refit_noise_residual * std::max(noise, 0.0));
+  const double max_residual = std::hypot(p.flat_refit_max_residual, p.flat_refit_noise_residual * noise);
   std::vector<Eigen::Vector3d> fitted(m);
   std::vector<std::uint8_t> take(m, 0);
   parallel_for(m, control, [&](std::size_t i, int t) {
     // A fallback's normal (no valid ring, degenerate neighbours) is no reference to weigh the
     // neighbours by, and its status would no longer describe it.
-    if (!(shape[i] == ShapeClass::Flat || (smooth_too && is_smooth(shape[i]))) || status[i] != PointStatus::Ok || !(confidence[i] < p.flat_refit_max_confidence) ||
-        (!skip.empty() && skip[i]))
+    if (!(shape[i] == ShapeClass::Flat || (smooth_too && is_smooth(shape[i]))) || status[i] != PointStatus::Ok ||
+        !(confidence[i] < p.flat_refit_max_confidence) || (!skip.empty() && skip[i]))
       return;
     Buffers& b = *buf[static_cast<std::size_t>(t)];
     const std::size_t found = gather_nearest(index, points, static_cast<std::uint32_t>(i), k, b.nearest);

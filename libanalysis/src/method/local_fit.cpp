@@ -83,7 +83,8 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditi
   if (conditioning) {
     const Eigen::Matrix<double, 6, 1> scale = ata.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
     const Eigen::Matrix<double, 6, 6> unit = scale.asDiagonal() * ata * scale.asDiagonal();
-    out.conditioning = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(unit, Eigen::EigenvaluesOnly).eigenvalues()[0];
+    out.conditioning =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(unit, Eigen::EigenvaluesOnly).eigenvalues()[0];
   }
   ata.diagonal().array() += 1e-12 * (ata.trace() + 1.0);  // a flat or regular lattice stays solvable
   const Eigen::Matrix<double, 6, 1> coef = ata.ldlt().solve(atz);

@@ -28,8 +28,8 @@ struct JetFit {
   double conditioning = 0;
 };
 
-/// Per-thread buffers of the stages that fit over a point's nearest in the cloud: room for k neighbours, the point itself first in `pts`, and
-/// one value per point for the medians of the noise stage.
+/// Per-thread buffers of the stages that fit over a point's nearest in the cloud: room for k neighbours, the point
+/// itself first in `pts`, and one value per point for the medians of the noise stage.
 struct JetBuffers {
   std::vector<std::uint32_t> idx;
   std::vector<double> d2;

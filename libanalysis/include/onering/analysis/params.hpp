@@ -309,8 +309,8 @@ struct AnalysisParams {
   /// sizes, a surface's own detail grows with the size (1.65-2.2 on every clean cloud measured,
   /// 1.06-1.19 under noise). The floor only keeps out exact data, whose residuals are rounding:
   /// coordinates rounded to a few decimals are noise too (fandisk.off's four give 0.0017), and
-  /// the ratio test tells detail from noise at any level (stop 33: 0.02 before, which left noise
-  /// of 1% of the spacing to 5-6-point rings).
+  /// the ratio test tells detail from noise at any level. The same floor applies per point below
+  /// (docs/decisions.md, "Slight noise and the flat planes").
   bool low_noise_refit = true;
   double low_noise_gate_min = 0.001;
   int low_noise_scale_k = 24;
@@ -338,7 +338,8 @@ struct AnalysisParams {
   /// point's normal, its weighted points spread in two directions (middle over largest
   /// eigenvalue at least flat_refit_min_spread: not along one contour slice), and their RMS
   /// distance to it is at most flat_refit_max_residual of the spacing (the part is flat at this
-  /// scale). On a slightly noisy cloud (the slight-noise stage found noise, not detail) the
+  /// scale). A refitted point keeps its label, e_s and confidence (its ring is unchanged). On a
+  /// slightly noisy cloud (the slight-noise stage found noise, not detail) the
   /// points also lie off the plane by the noise: the limit is then sqrt(flat_refit_max_residual^2
   /// + (flat_refit_noise_residual x the cloud's median gate value)^2), the bias allowed on clean
   /// data and the noise's RMS added in quadrature; and with flat_refit_smooth_under_noise a point
