@@ -160,16 +160,7 @@ TEST(FlatRefit, CleanDetailIgnoresTheNoiseOptions) {
   // A clean height field with bumps four spacings across, gently tilted: its gate values look
   // like slight noise, but the slight-noise stage's ratio test says detail, and the planes'
   // tests and candidates stay the clean path's whatever the noise options say.
-  PointSet ps;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::size_t n = 20000;
-  const double h = 1.0 / std::sqrt(static_cast<double>(n)), wave = 4 * h, amplitude = 0.3 * h;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = u(rng), y = u(rng);
-    ps.positions.emplace_back(x, y, 0.1 * x + amplitude * std::sin(2 * std::numbers::pi * x / wave) *
-                                                  std::sin(2 * std::numbers::pi * y / wave));
-  }
+  const PointSet ps = test::bumpy_height_field(20000, 11, 0.1);
   AnalysisReport report;
   AnalysisParams q;
   q.flat_refit_noise_residual = 100;  // with noise named, this would take nearly every candidate

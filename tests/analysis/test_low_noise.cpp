@@ -72,15 +72,7 @@ TEST(LowNoise, ACleanCloudIsLeftAlone) {
 // A clean height field with bumps four spacings across: its jets leave residuals like slight
 // noise's, but they grow with the fit's size, and the stage stays off.
 TEST(LowNoise, FineDetailIsNotTakenForNoise) {
-  PointSet ps;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::size_t n = 20000;
-  const double h = 1.0 / std::sqrt(static_cast<double>(n)), wave = 4 * h, amplitude = 0.3 * h;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = u(rng), y = u(rng);
-    ps.positions.emplace_back(x, y, amplitude * std::sin(2 * std::numbers::pi * x / wave) * std::sin(2 * std::numbers::pi * y / wave));
-  }
+  const PointSet ps = test::bumpy_height_field(20000, 11);
   AnalysisReport report;
   const PointAnalysis with = analyze(ps, AnalysisParams{}, {}, &report);
   const PointAnalysis without = analyze(ps, stage_off());

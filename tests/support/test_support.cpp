@@ -60,6 +60,20 @@ PointSet noisy_sphere(std::size_t n, double sigma, std::uint64_t seed) {
   return ps;
 }
 
+PointSet bumpy_height_field(std::size_t n, std::uint64_t seed, double tilt) {
+  PointSet ps;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double h = 1.0 / std::sqrt(static_cast<double>(n)), wave = 4 * h, amplitude = 0.3 * h;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = u(rng), y = u(rng);
+    ps.positions.emplace_back(x, y,
+                              tilt * x + amplitude * std::sin(2 * std::numbers::pi * x / wave) *
+                                             std::sin(2 * std::numbers::pi * y / wave));
+  }
+  return ps;
+}
+
 double unoriented_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double c = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
   return std::acos(c) * 180.0 / std::numbers::pi;

@@ -25,6 +25,11 @@ std::vector<Eigen::Vector3d> sphere_points(std::size_t n, double r, std::uint64_
 /// Gaussian noise of sigma, seeded.
 PointSet noisy_sphere(std::size_t n, double sigma, std::uint64_t seed);
 
+/// n points uniform in the unit square, lifted to the clean height field
+/// z = tilt x + 0.3 h sin(2 pi x / 4h) sin(2 pi y / 4h), h = 1 / sqrt(n) their spacing: bumps four
+/// spacings across, whose jets leave residuals like slight noise's but growing with the fit's size.
+PointSet bumpy_height_field(std::size_t n, std::uint64_t seed, double tilt = 0);
+
 /// Unit angle between two directions, ignoring sign, in degrees.
 double unoriented_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
