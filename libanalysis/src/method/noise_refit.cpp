@@ -2,6 +2,7 @@
 
 #include "noise_refit.hpp"
 
+#include "local_fit.hpp"
 #include "onering/analysis/local_frame.hpp"
 #include "onering/analysis/shape_models.hpp"
 #include "onering/core/error.hpp"

@@ -6,7 +6,6 @@
 // shapes, redecide_smooth_shape). Clean points are not touched: on clean data
 // the analysis' results are the same bytes as without this stage (docs/decisions.md, "Noise").
 
-#include "local_fit.hpp"
 #include "onering/analysis/params.hpp"
 #include "onering/analysis/analyze.hpp"
 #include "onering/analysis/neighbourhood.hpp"
