@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -214,6 +215,36 @@ TEST(Orientation, AThinTailIsNotTurnedOver) {
   }
   // The cases must still be ones the votes alone get wrong, or they no longer test the step.
   EXPECT_GE(turned_without, 2u);
+}
+
+TEST(Orientation, UnderNoiseTheConvexityVoteCountsOnlyWhatIsBeyondTheNoise) {
+  // Fandisk's 20 000 uniform points, moved by Gaussian noise of 0.4 and 1.5 point spacings (the
+  // referee's noise_low and noise_med at 100 000 points). On a noisy plane the offsets of an
+  // edge's ends along their normals are one height difference with opposite signs, so the
+  // convexity vote said "opposite" for every agreeing pair and outvoted the normals
+  // (docs/reconstruction.md, "Convexity under noise"). Measured, inward or flagged with the
+  // whole offsets / with the default: 137 / 27 at 0.4 spacings, 5 361 / 67 at 1.5.
+  const evaluation::MeshCase clean = outward_case("fandisk.off", evaluation::MeshVariant::Uniform, 20000);
+  const double spacing = std::sqrt(0.496 / 20000.0) * 1.41;  // normalised fandisk's area 0.496
+  for (const double sigma : {0.4, 1.5}) {
+    evaluation::MeshCase c = clean;
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> noise(0.0, sigma * spacing);
+    for (Eigen::Vector3d& q : c.points.positions) q += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const PointAnalysis a = analyze(c.points, {}, {});
+    const NeighbourhoodGraph g = neighbourhood_graph(a);
+    auto wrong = [&](const OrientationParams& op) {
+      const OrientationResult r = orient_normals(c.points, a, op, {});
+      const auto score = evaluation::score_orientation(r.normals, c.truth, r.confident, g.offsets, g.targets);
+      return score.inward + score.unoriented;
+    };
+    OrientationParams whole;
+    whole.convexity_noise_clearance = 0;
+    const std::size_t with = wrong({}), without = wrong(whole);
+    EXPECT_LE(static_cast<double>(with), 0.5 * static_cast<double>(without))
+        << sigma << ": " << with << " against " << without;
+    EXPECT_LE(with, c.points.size() / 200) << sigma << ": " << with;
+  }
 }
 
 TEST(Orientation, SameResultForAnyThreadCount) {

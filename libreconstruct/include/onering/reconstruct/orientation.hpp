@@ -36,6 +36,14 @@ struct OrientationParams {
   /// (measured on fandisk contour slices: 73% outward without it, 99.5% with weight 1; the clamp
   /// takes bunny noise_low from 99.57% to 99.99%).
   double convexity_weight = 1.0;
+  /// Under noise an offset counts only beyond convexity_noise_clearance sigmas of a height
+  /// difference (sqrt 2 times the cloud's noise), shrunk towards 0 by that much
+  /// (docs/reconstruction.md, "Convexity under noise"). The cloud's noise is the median over the
+  /// points of their ring's rms height over their tangent plane over sqrt 2, in ring spacings,
+  /// less convexity_clean_noise: what clean samples show (curvature, slices), so that on them
+  /// nothing changes.
+  double convexity_noise_clearance = 2.0;
+  double convexity_clean_noise = 0.1;
   /// Confidence given to the analysis' least confident points, so that they still vote.
   double confidence_floor = 0.05;
   /// Sweeps of local refinement after the propagation (each point takes the sign its weighted
