@@ -80,23 +80,26 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
 
   // A point's spacing: the mean length of its ring's edges. A point without a ring of its own
   // (collinear neighbours, as along a contour slice) may still lie in others' rings; then its
-  // graph edges stand in, so that it has a scale (0 only for an isolated point).
-  auto spacing = [&](std::uint32_t i) {
+  // graph edges stand in, so that it has a scale (0 only for an isolated point). Every step below
+  // reads it.
+  std::vector<double> spacing(n, 0.0);
+  for (std::uint32_t i = 0; i < n; ++i) {
     double s = 0;
     const auto ring = a.rings.ring(i);
     for (const std::uint32_t j : ring) s += (pos[j] - pos[i]).norm();
-    if (!ring.empty()) return s / static_cast<double>(ring.size());
+    if (!ring.empty()) {
+      spacing[i] = s / static_cast<double>(ring.size());
+      continue;
+    }
     const std::size_t edges = g.offsets[i + 1] - g.offsets[i];
     for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) s += (pos[g.targets[e]] - pos[i]).norm();
-    return edges == 0 ? 0.0 : s / static_cast<double>(edges);
-  };
+    spacing[i] = edges == 0 ? 0.0 : s / static_cast<double>(edges);
+  }
 
   // The cloud's noise, in spacings: the median over the points of their ring's rms height over
   // their tangent plane, over sqrt 2 (both ends of a height are noisy), divided by the ring's
   // spacing, less what clean samples show (the curvature's sagitta and the slices' steps: up to
   // 0.07 on the referee's clean cases, 0.14-0.43 on its noisy ones).
-  std::vector<double> ring_spacing(n, 0.0);
-  for (std::uint32_t i = 0; i < n; ++i) ring_spacing[i] = spacing(i);
   double noise = 0;
   {
     std::vector<double> ratio;
@@ -109,8 +112,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
         const double z = (pos[j] - pos[i]).dot(a.normals[i]);
         s2 += z * z;
       }
-      if (ring_spacing[i] > 0)
-        ratio.push_back(std::sqrt(s2 / (2.0 * static_cast<double>(ring.size()))) / ring_spacing[i]);
+      if (spacing[i] > 0) ratio.push_back(std::sqrt(s2 / (2.0 * static_cast<double>(ring.size()))) / spacing[i]);
     }
     if (!ratio.empty()) {
       const auto mid = ratio.begin() + static_cast<std::ptrdiff_t>(ratio.size() / 2);
@@ -136,8 +138,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       // offsets are one height difference with opposite signs, so that every agreeing pair voted
       // "opposite" (docs/reconstruction.md, "Convexity under noise"). Clamped to [-1, 1] so that
       // the ratio of what is left never outvotes the normals.
-      const double clear =
-          p.convexity_noise_clearance * std::numbers::sqrt2 * noise * 0.5 * (ring_spacing[i] + ring_spacing[j]);
+      const double clear = p.convexity_noise_clearance * std::numbers::sqrt2 * noise * 0.5 * (spacing[i] + spacing[j]);
       auto beyond = [clear](double offset) { return std::copysign(std::max(0.0, std::abs(offset) - clear), offset); };
       const double convex =
           len2 > 0 ? std::clamp(4 * beyond(u.dot(a.normals[i])) * beyond(-u.dot(a.normals[j])) / len2, -1.0, 1.0) : 0.0;
@@ -197,7 +198,6 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     }
     if (flips == 0) break;
   }
-
 
   // 4. Outward, per component.
   OrientationResult r;
@@ -273,7 +273,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       double m = 0;
       for (const std::uint32_t i : q) {
         const Eigen::Vector3d inward = (flip[d] ? 1.0 : -1.0) * normal(i);
-        m += std::abs(winding_at(soups[d], pos[i] + 0.5 * spacing(i) * inward));
+        m += std::abs(winding_at(soups[d], pos[i] + 0.5 * spacing[i] * inward));
       }
       multiplicity[d] = std::max(m / static_cast<double>(std::max<std::size_t>(q.size(), 1)), 1e-9);
     }
@@ -318,7 +318,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       // it), not from a ring of its neighbours: too rough to look along (on the cow two such
       // points read against their right sign and were flagged).
       if (a.rings.ring(i).empty()) return;
-      const double h = spacing(i);
+      const double h = spacing[i];
       if (!(h > 0)) return;
       const double r2 = p.visibility_radius * p.visibility_radius * h * h;
       auto meets = [&](double side) {
@@ -402,7 +402,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       r.confident[v] = 0;
       if (!index) continue;
       const std::uint32_t w = anchors[nearest[k]];
-      const double reach = p.stray_reach * std::max(spacing(v), spacing(w));
+      const double reach = p.stray_reach * std::max(spacing[v], spacing[w]);
       const bool agrees = r.normals[v].dot(r.normals[w]) >= p.stray_agreement;
       if (agrees && (pos[v] - pos[w]).norm() <= reach) r.confident[v] = 1;
       if (agrees) {
