@@ -43,7 +43,7 @@ TEST(KnnIndex, NeighboursOfEqualBruteForceOnRandomCloudWithDuplicates) {
   }
 }
 
-TEST(KnnIndex, AnyWithinAgreesWithBruteForceAtRandomPositionsAndRadii) {
+TEST(KnnIndex, AnyWithinAndNearestWithinAgreeWithBruteForceAtRandomPositionsAndRadii) {
   const auto p = test::random_cloud(2000, 9);
   const KnnIndex index(p);
   std::mt19937_64 rng(3);
@@ -55,6 +55,10 @@ TEST(KnnIndex, AnyWithinAgreesWithBruteForceAtRandomPositionsAndRadii) {
     double nearest = std::numeric_limits<double>::infinity();
     for (const auto& x : p) nearest = std::min(nearest, (x - q).squaredNorm());
     ASSERT_EQ(index.any_within(q, r2), nearest < r2) << "query " << c;
+    std::uint32_t j = 12345;
+    ASSERT_EQ(index.nearest_within(q, r2, j), nearest < r2) << "query " << c;
+    if (nearest < r2) ASSERT_DOUBLE_EQ((p[j] - q).squaredNorm(), nearest) << "query " << c << ": not the nearest";
+    else ASSERT_EQ(j, 12345u) << "query " << c << ": the index is untouched when nothing is found";
     (nearest < r2 ? hits : misses) += 1;
   }
   EXPECT_GT(hits, 100u);  // both answers are exercised
@@ -62,6 +66,11 @@ TEST(KnnIndex, AnyWithinAgreesWithBruteForceAtRandomPositionsAndRadii) {
   EXPECT_TRUE(index.any_within(p[5], 1e-30));  // a point of the cloud is nearer than any radius
   EXPECT_FALSE(index.any_within(p[5], 0.0));
   EXPECT_FALSE(KnnIndex(std::vector<Eigen::Vector3d>{}).any_within(p[5], 1.0));
+  std::uint32_t j = 0;
+  EXPECT_TRUE(index.nearest_within(p[5], 1e-30, j));
+  EXPECT_EQ(j, 5u);
+  EXPECT_FALSE(index.nearest_within(p[5], 0.0, j));
+  EXPECT_FALSE(KnnIndex(std::vector<Eigen::Vector3d>{}).nearest_within(p[5], 1.0, j));
 }
 
 // Queries of 200 neighbours and more go through a heap instead of nanoflann's sorted insertion

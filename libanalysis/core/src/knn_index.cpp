@@ -140,7 +140,43 @@ class AnyWithin {
   double r2_;
   bool found_ = false;
 };
+
+// The nearest point nearer than r2: as AnyWithin, every cell beyond the best so far (at first r2)
+// is pruned, so that a query far from all points costs as little.
+class NearestWithin {
+ public:
+  using DistanceType = double;
+  using IndexType = std::uint32_t;
+  using CountType = std::size_t;
+  explicit NearestWithin(double r2) : best_(r2) {}
+  [[nodiscard]] std::size_t size() const { return found_ ? 1 : 0; }
+  [[nodiscard]] bool full() const { return true; }
+  bool addPoint(double dist, std::uint32_t i) {
+    if (dist < best_) {
+      best_ = dist;
+      index_ = i;
+      found_ = true;
+    }
+    return true;
+  }
+  [[nodiscard]] double worstDist() const { return best_; }
+  [[nodiscard]] bool found() const { return found_; }
+  [[nodiscard]] std::uint32_t index() const { return index_; }
+
+ private:
+  double best_;
+  std::uint32_t index_ = 0;
+  bool found_ = false;
+};
 }  // namespace
+
+bool KnnIndex::nearest_within(const Eigen::Vector3d& q, double r2, std::uint32_t& idx) const {
+  if (size() == 0 || !(r2 > 0)) return false;
+  NearestWithin result(r2);
+  impl_->tree.findNeighbors(result, q.data(), nanoflann::SearchParams());
+  if (result.found()) idx = result.index();
+  return result.found();
+}
 
 bool KnnIndex::any_within(const Eigen::Vector3d& q, double r2) const {
   if (size() == 0 || !(r2 > 0)) return false;

@@ -40,6 +40,10 @@ class KnnIndex {
   /// which makes it cheap where q is far from all points.
   [[nodiscard]] bool any_within(const Eigen::Vector3d& q, double r2) const;
 
+  /// The nearest point to q nearer than squared distance r2 (strictly), into `idx`; false, and
+  /// `idx` untouched, when there is none. As cheap as any_within where q is far from all points.
+  [[nodiscard]] bool nearest_within(const Eigen::Vector3d& q, double r2, std::uint32_t& idx) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
