@@ -6,6 +6,7 @@ onering_add_library(onering_reconstruct reconstruct
   src/neighbourhood_graph.cpp
   src/orientation.cpp
   src/min_cut.cpp
+  src/graph_reach.cpp
   src/filtering.cpp
   src/triangle_soup.cpp
   # the spherical embedding of section 8.1, one file per step (spherical_embedding.hpp)

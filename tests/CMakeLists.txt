@@ -59,6 +59,7 @@ add_executable(onering_reconstruct_tests
   reconstruct/test_neighbourhood_graph.cpp
   reconstruct/test_orientation.cpp
   reconstruct/test_min_cut.cpp
+  reconstruct/test_graph_reach.cpp
   reconstruct/test_filtering.cpp
   reconstruct/test_triangle_soup.cpp
   # -- further libreconstruct tests are listed below this line --

@@ -22,6 +22,7 @@
 #include "onering/core/winding_number.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
 
+#include "graph_reach.hpp"
 #include "min_cut.hpp"
 
 #include <Eigen/Geometry>
@@ -311,7 +312,18 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
                           ? 1 + static_cast<int>(std::floor((p.visibility_reach - p.visibility_start) / p.visibility_step + 1e-9))
                           : 0;
     const RunControl rays = part_of(control, 0.8, 0.95);
-    parallel_for(seeds.size(), rays, [&](std::size_t s, int) {
+    const bool geodesic = p.visibility_geodesic_ratio > 0;
+    const auto threads = static_cast<std::size_t>(thread_count(rays));
+    std::vector<detail::GraphReach> reach;
+    std::vector<double> lengths;
+    if (geodesic) {
+      lengths.resize(g.targets.size());
+      for (std::size_t v = 0; v < n; ++v)
+        for (std::size_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) lengths[e] = (pos[g.targets[e]] - pos[v]).norm();
+      reach.reserve(threads);
+      for (std::size_t t = 0; t < threads; ++t) reach.emplace_back(g, pos, lengths);
+    }
+    parallel_for(seeds.size(), rays, [&](std::size_t s, int thread) {
       const std::uint32_t i = seeds[s];
       if (a.confidence[i] >= p.visibility_max_confidence) return;
       // A point without a ring of its own has a normal from a fallback (or from the slices around
@@ -321,10 +333,24 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       const double h = spacing[i];
       if (!(h > 0)) return;
       const double r2 = p.visibility_radius * p.visibility_radius * h * h;
+      // What a line meets must be joined to i over the graph, round a rim, not across a gap
+      // (visibility_geodesic_ratio): within i's two-ring, or by a search.
+      if (geodesic) reach[static_cast<std::size_t>(thread)].mark_two_ring(i);
       auto meets = [&](double side) {
+        if (!geodesic) {
+          for (int k = 0; k < steps; ++k) {
+            const double t = p.visibility_start + k * p.visibility_step;
+            if (all.any_within(pos[i] + side * t * h * a.normals[i], r2)) return true;
+          }
+          return false;
+        }
+        detail::GraphReach& walk = reach[static_cast<std::size_t>(thread)];
         for (int k = 0; k < steps; ++k) {
           const double t = p.visibility_start + k * p.visibility_step;
-          if (all.any_within(pos[i] + side * t * h * a.normals[i], r2)) return true;
+          std::uint32_t j = 0;
+          if (!all.nearest_within(pos[i] + side * t * h * a.normals[i], r2, j)) continue;
+          // The first point met decides, as a line of sight stops there.
+          return walk.near(j) || walk.within(i, j, p.visibility_geodesic_ratio * (pos[j] - pos[i]).norm() + h);
         }
         return false;
       };

@@ -247,6 +247,37 @@ TEST(Orientation, UnderNoiseTheConvexityVoteCountsOnlyWhatIsBeyondTheNoise) {
   }
 }
 
+TEST(Orientation, AcrossAGapTheVisibilityLinesDoNotReadTheOtherPart) {
+  // Two noisy balls (noise 0.6 point spacings) facing each other across a gap of 6 spacings, each
+  // far thicker than the visibility lines reach. A line out of a facing cap meets the other ball;
+  // without the geodesic test it read the outside as the inside, and the cut turned the caps
+  // over, as on knot1 where its tube passes close by itself (docs/reconstruction.md, "Visibility
+  // across a gap"). Measured: 528, 608 and 506 points inward without the test, 0 with it.
+  const double spacing = std::sqrt(4 * std::numbers::pi * 0.25 / 10000.0);
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    PointSet ps;
+    std::vector<Eigen::Vector3d> truth;
+    add_sphere(ps, truth, 10000, 0.5, {0, 0, 0}, 1, 10 * seed);
+    add_sphere(ps, truth, 10000, 0.5, {1.0 + 6 * spacing, 0, 0}, 1, 10 * seed + 1);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.6 * spacing);
+    for (Eigen::Vector3d& q : ps.positions) q += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const PointAnalysis a = analyze(ps, {}, {});
+    const NeighbourhoodGraph g = neighbourhood_graph(a);
+    auto wrong = [&](const OrientationParams& op) {
+      const OrientationResult r = orient_normals(ps, a, op, {});
+      const auto score = evaluation::score_orientation(r.normals, truth, r.confident, g.offsets, g.targets);
+      return score.inward + score.unoriented;
+    };
+    OrientationParams without;
+    without.visibility_geodesic_ratio = 0;
+    const std::size_t with = wrong({}), before = wrong(without);
+    EXPECT_LE(with, ps.size() / 1000) << "seed " << seed << ": " << with << " wrong, " << before << " without the test";
+    // The case must still be one that the lines misread without the test.
+    EXPECT_GE(before, ps.size() / 100) << "seed " << seed;
+  }
+}
+
 TEST(Orientation, SameResultForAnyThreadCount) {
   PointSet ps;
   std::vector<Eigen::Vector3d> truth;

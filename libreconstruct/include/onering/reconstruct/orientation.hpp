@@ -68,6 +68,15 @@ struct OrientationParams {
   double visibility_reach = 6.0;
   double visibility_step = 1.0;
   double visibility_radius = 0.75;
+  /// With this test on, the first point a line meets decides its side, and it counts only when
+  /// the graph joins it to the looking point within visibility_geodesic_ratio times their
+  /// distance, plus one spacing: the far wall of a thin part is a walk round its rim
+  /// (pi/2 times the distance across a round part), another part across a gap is far round (on
+  /// knot1, where its tube passes close by itself, such lines read the outside as the inside and
+  /// turned a tenth of its noisy points over). Points within two edges count as joined. Below
+  /// pi/2 the rim no longer counts (1.5 took the cow's contour slices from 414 to 519 points
+  /// inward); 0 turns the test off.
+  double visibility_geodesic_ratio = 2.0;
   /// Components with fewer points (stray points and clusters, e.g. points without a valid
   /// one-ring that no other ring takes in) are oriented as a block by their nearest points of the
   /// large components. Such a point is flagged unless its nearest large-component point is within
