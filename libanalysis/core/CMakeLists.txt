@@ -6,6 +6,7 @@ onering_add_library(onering_core core
   src/error.cpp
   src/point_set.cpp
   src/knn_index.cpp
+  src/param_table.cpp
   src/mesh.cpp
   src/openmesh_messages.cpp
   src/io/point_io.cpp

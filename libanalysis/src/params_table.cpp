@@ -4,6 +4,7 @@
 #include "onering/analysis/params.hpp"
 
 #include "onering/core/error.hpp"
+#include "onering/core/param_table.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -15,49 +16,6 @@
 namespace onering {
 
 namespace {
-
-std::string number_text(double v) {  // shortest text that reads back as the same double
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-double parse_number(std::string_view name, std::string_view text) {
-  // plain numbers, and "pi", "pi/N", "X*pi", "X*pi/N" for the angles
-  std::string t(text);
-  auto fail = [&]() -> double {
-    throw ParameterError("parameter " + std::string(name) + ": '" + std::string(text) + "' is not a number");
-  };
-  auto plain = [&](std::string_view s) {
-    double v = 0;
-    const auto* end = s.data() + s.size();
-    const auto r = std::from_chars(s.data(), end, v);
-    if (r.ec != std::errc() || r.ptr != end) fail();
-    return v;
-  };
-  const auto pi_at = t.find("pi");
-  if (pi_at == std::string::npos) return plain(t);
-  double factor = 1, divisor = 1;
-  if (pi_at > 0) {
-    if (t[pi_at - 1] != '*') fail();
-    factor = plain(std::string_view(t).substr(0, pi_at - 1));
-  }
-  const std::string rest = t.substr(pi_at + 2);
-  if (!rest.empty()) {
-    if (rest[0] != '/') fail();
-    divisor = plain(std::string_view(rest).substr(1));
-  }
-  return factor * std::numbers::pi / divisor;
-}
-
-int parse_int(std::string_view name, std::string_view text) {
-  int v = 0;
-  const auto* end = text.data() + text.size();
-  const auto r = std::from_chars(text.data(), end, v);
-  if (r.ec != std::errc() || r.ptr != end)
-    throw ParameterError("parameter " + std::string(name) + ": '" + std::string(text) + "' is not an integer");
-  return v;
-}
 
 template <class E>
 struct EnumNames {
@@ -90,34 +48,12 @@ const EnumNames<AdaptiveK> kAdaptive{
     {{AdaptiveK::Auto, "auto"}, {AdaptiveK::Gaps, "gaps"}, {AdaptiveK::Full, "full"}, {AdaptiveK::Off, "off"}}};
 const EnumNames<SaddleModel> kSaddle{{{SaddleModel::TwoBowls, "two-bowls"}, {SaddleModel::Principal, "principal"}}};
 
-struct Field {
-  const char* name;
-  const char* section;
-  const char* description;
-  std::function<std::string(const AnalysisParams&)> get;
-  std::function<void(AnalysisParams&, std::string_view)> set;
+using Field = ParamField<AnalysisParams>;
+constexpr auto int_field = [](const char* n, const char* sec, const char* d, auto AnalysisParams::*m) {
+  return int_param<AnalysisParams>(n, sec, d, m);
 };
-
-template <class T>
-Field int_field(const char* n, const char* sec, const char* d, T AnalysisParams::*m) {
-  return {n, sec, d, [m](const AnalysisParams& p) { return std::to_string(p.*m); },
-          [m, n](AnalysisParams& p, std::string_view v) { p.*m = static_cast<T>(parse_int(n, v)); }};
-}
-Field real_field(const char* n, const char* sec, const char* d, double AnalysisParams::*m) {
-  return {n, sec, d, [m](const AnalysisParams& p) { return number_text(p.*m); },
-          [m, n](AnalysisParams& p, std::string_view v) { p.*m = parse_number(n, v); }};
-}
-Field bool_field(const char* n, const char* sec, const char* d, bool AnalysisParams::*m) {
-  return {n, sec, d, [m](const AnalysisParams& p) { return std::string(p.*m ? "true" : "false"); },
-          [m, n](AnalysisParams& p, std::string_view v) {
-            if (v == "true" || v == "1")
-              p.*m = true;
-            else if (v == "false" || v == "0")
-              p.*m = false;
-            else
-              throw ParameterError("parameter " + std::string(n) + ": '" + std::string(v) + "' is not true or false");
-          }};
-}
+constexpr auto real_field = real_param<AnalysisParams>;
+constexpr auto bool_field = bool_param<AnalysisParams>;
 template <class E>
 Field enum_field(const char* n, const char* sec, const char* d, E AnalysisParams::*m, const EnumNames<E>& names) {
   return {n, sec, d, [m, &names](const AnalysisParams& p) { return std::string(names.name(p.*m)); },
@@ -356,19 +292,10 @@ const std::vector<Field>& fields() {
 
 }  // namespace
 
-std::vector<ParamInfo> describe_params(const AnalysisParams& p) {
-  std::vector<ParamInfo> out;
-  for (const Field& f : fields()) out.push_back({f.name, f.get(p), f.section, f.description});
-  return out;
-}
+std::vector<ParamInfo> describe_params(const AnalysisParams& p) { return describe_param_fields(fields(), p); }
 
 void set_param(AnalysisParams& p, std::string_view name, std::string_view value) {
-  for (const Field& f : fields())
-    if (name == f.name) {
-      f.set(p, value);
-      return;
-    }
-  throw ParameterError("unknown parameter '" + std::string(name) + "' (onering params lists them)");
+  set_param_field(fields(), p, name, value, "onering params");
 }
 
 Features parse_features(std::string_view text) {

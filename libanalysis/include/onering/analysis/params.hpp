@@ -4,6 +4,8 @@
 /// section or equation it comes from. Where the paper is ambiguous or misprinted, the field's
 /// comment says what we chose; docs/decisions.md says why. docs/parameters.md lists them all.
 
+#include "onering/core/param_table.hpp"
+
 #include <cstdint>
 #include <numbers>
 #include <string>
@@ -368,11 +370,6 @@ struct AnalysisParams {
   [[nodiscard]] int max_neighbours() const;
 };
 
-/// One entry of the parameter table: the field's name as on the command line (`--set name=value`),
-/// its current value as text, the paper's section, and a one-line description.
-struct ParamInfo {
-  std::string name, value, section, description;
-};
 
 /// Every field of `p` with its value (docs/parameters.md and `onering params` are made from it).
 std::vector<ParamInfo> describe_params(const AnalysisParams& p);
