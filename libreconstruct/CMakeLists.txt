@@ -5,6 +5,7 @@
 onering_add_library(onering_reconstruct reconstruct
   src/neighbourhood_graph.cpp
   src/orientation.cpp
+  src/orientation_params.cpp
   src/min_cut.cpp
   src/graph_reach.cpp
   src/filtering.cpp

@@ -26,9 +26,9 @@ AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label) {
   return a;
 }
 
-void orient_input(AnalysedInput& a, const CommonOptions& common) {
-  Progress progress("orient", common.quiet);
-  a.orientation = orient_normals(a.read.points, a.analysis, {}, progress.control(common.threads));
+void orient_input(AnalysedInput& a, const AnalysisInput& o) {
+  Progress progress("orient", o.common.quiet);
+  a.orientation = orient_normals(a.read.points, a.analysis, o.orientation, progress.control(o.common.threads));
   apply_orientation(a.analysis, *a.orientation);
   check_interrupt();
 }

@@ -25,8 +25,9 @@ struct AnalysedInput {
 /// Reads o.input (InputError names the file) and analyses it; `label` names the progress line.
 AnalysedInput read_and_analyse(const AnalysisInput& o, const char* label);
 
-/// Orients the analysis' normals outward (progress line "orient") and writes them into it.
-void orient_input(AnalysedInput& a, const CommonOptions& common);
+/// Orients the analysis' normals outward with o.orientation (progress line "orient") and writes
+/// them into it.
+void orient_input(AnalysedInput& a, const AnalysisInput& o);
 
 /// The analysis summary on stdout: classes, confidence, ring size, statuses, duplicates, the noise refit.
 void print_analysis_summary(const PointAnalysis& a, const AnalysisReport& report);

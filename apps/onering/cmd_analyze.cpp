@@ -14,7 +14,7 @@ namespace onering::cli {
 int run_analyze(const AnalyzeOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   AnalysedInput in = read_and_analyse(o.in, "analyze");
-  if (o.orient) orient_input(in, o.in.common);
+  if (o.orient) orient_input(in, o.in);
   io::WriteOptions wo;
   wo.ascii = o.ascii;
   std::vector<io::PlyColumn> extra;

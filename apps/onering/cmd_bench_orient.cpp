@@ -133,7 +133,7 @@ int run_bench_orient(const BenchOrientOptions& o) {
     }
     RunControl rc;
     rc.threads = o.common.threads;
-    const OrientationResult r = orient_normals(c.points, a, {}, rc);
+    const OrientationResult r = orient_normals(c.points, a, o.orientation, rc);
     row.orient_seconds = r.seconds;
     const NeighbourhoodGraph graph = neighbourhood_graph(a);
     row.ours = evaluation::score_orientation(r.normals, c.truth, r.confident, graph.offsets, graph.targets);

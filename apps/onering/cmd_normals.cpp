@@ -28,7 +28,7 @@ int run_normals(const NormalsOptions& o) {
   std::vector<Eigen::Vector3d> normals;
   if (o.method == "onering") {
     AnalysedInput a = read_and_analyse(o.in, "normals");
-    if (o.orient) orient_input(a, o.in.common);
+    if (o.orient) orient_input(a, o.in);
     in = std::move(a.read);
     load_s = a.read_seconds;
     normals = std::move(a.analysis.normals);

@@ -27,7 +27,7 @@ int run_reconstruct(const ReconstructOptions& o) {
     throw InputError(o.sphere.string() + ": the sphere parameterisation is written as PLY (.ply)");
 
   AnalysedInput in = read_and_analyse(o.in, "reconstruct");
-  orient_input(in, o.in.common);
+  orient_input(in, o.in);
   Progress progress("embed", o.in.common.quiet);
   const SphericalEmbedding s = with_file_context(o.in.input, [&] {
     return spherical_embedding(in.read.points, in.analysis, o.params, progress.control(o.in.common.threads));

@@ -53,7 +53,7 @@ int run_repair(const RepairOptions& o) {
     throw InputError(o.output.string() + ": unsupported mesh format '" + o.output.extension().string() +
                      "' (expected .ply, .off, .obj or .stl)");
   AnalysedInput in = read_and_analyse(o.in, "analyze");
-  orient_input(in, o.in.common);
+  orient_input(in, o.in);
   const OneRingSoup s = one_ring_soup(in.read.points, in.analysis);
   const double spacing = mean_edge_length(neighbourhood_graph(in.analysis), in.read.points.positions);
   if (s.soup.faces.empty() || !(spacing > 0))

@@ -22,7 +22,7 @@ int run_soup(const SoupOptions& o) {
     throw InputError(o.output.string() + ": unsupported mesh format '" + o.output.extension().string() +
                      "' (expected .ply, .off, .obj or .stl)");
   AnalysedInput in = read_and_analyse(o.in, "analyze");
-  orient_input(in, o.in.common);
+  orient_input(in, o.in);
   SoupReport r;
   const OneRingSoup s = one_ring_soup(in.read.points, in.analysis, o.soup, &r);
   if (s.soup.faces.empty())

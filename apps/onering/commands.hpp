@@ -4,6 +4,7 @@
 
 #include "onering/analysis/params.hpp"
 #include "onering/reconstruct/filtering.hpp"
+#include "onering/reconstruct/orientation.hpp"
 #include "onering/reconstruct/triangle_soup.hpp"
 #ifdef ONERING_WITH_CGAL
 #include "onering/repair/repair.hpp"
@@ -35,6 +36,7 @@ struct AnalysisInput {
   CommonOptions common;
   std::filesystem::path input;
   AnalysisParams params;
+  OrientationParams orientation;  ///< for the commands that orient (--orient-set)
   bool drop_invalid = false;
 };
 
@@ -170,6 +172,7 @@ struct BenchOrientOptions {
   int peer_k = 18;                                   ///< k of the peers' normals and orientation
   bool strict = false;
   AnalysisParams params;
+  OrientationParams orientation;
 };
 int run_bench_orient(const BenchOrientOptions& o);
 

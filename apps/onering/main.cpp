@@ -51,13 +51,29 @@ void add_analysis_params(CLI::App* app, AnalysisParams& p, std::vector<std::stri
                   "Any analysis parameter, NAME=VALUE (repeatable); 'onering params' lists them with defaults");
 }
 
-void apply_sets(AnalysisParams& p, const std::vector<std::string>& sets) {
+// --orient-set name=value, on the commands that orient.
+void add_orientation_params(CLI::App* app, std::vector<std::string>& sets) {
+  app->add_option("--orient-set", sets,
+                  "Any orientation parameter, NAME=VALUE (repeatable); 'onering params' lists them with defaults");
+}
+
+// Each NAME=VALUE of `option`'s list through `set`, then the struct's own checks.
+template <class P, class Set>
+void apply_name_values(P& p, const std::vector<std::string>& sets, const char* option, Set set) {
   for (const std::string& s : sets) {
     const auto eq = s.find('=');
-    if (eq == std::string::npos) throw ParameterError("--set expects NAME=VALUE, got '" + s + "'");
-    set_param(p, s.substr(0, eq), s.substr(eq + 1));
+    if (eq == std::string::npos) throw ParameterError(std::string(option) + " expects NAME=VALUE, got '" + s + "'");
+    set(p, s.substr(0, eq), s.substr(eq + 1));
   }
   p.validate();
+}
+
+void apply_orient_sets(OrientationParams& p, const std::vector<std::string>& sets) {
+  apply_name_values(p, sets, "--orient-set", set_orientation_param);
+}
+
+void apply_sets(AnalysisParams& p, const std::vector<std::string>& sets) {
+  apply_name_values(p, sets, "--set", set_param);
 }
 
 // The input of a command that analyses a point file first, and the analysis' options. The --set
@@ -65,6 +81,7 @@ void apply_sets(AnalysisParams& p, const std::vector<std::string>& sets) {
 struct InputRegistration {
   AnalysisInput* in;
   std::vector<std::string> sets;
+  std::vector<std::string> orient_sets;  ///< only on the commands that orient
 };
 void add_analysis_input(CLI::App* app, InputRegistration& r) {
   app->add_option("input", r.in->input, "Point file: .ply .xyz .xyzn .pts .pwn .txt .csv .off .obj")->required();
@@ -72,7 +89,10 @@ void add_analysis_input(CLI::App* app, InputRegistration& r) {
   add_analysis_params(app, r.in->params, r.sets);
   add_common(app, r.in->common);
 }
-void finish_input(InputRegistration& r) { apply_sets(r.in->params, r.sets); }
+void finish_input(InputRegistration& r) {
+  apply_sets(r.in->params, r.sets);
+  apply_orient_sets(r.in->orientation, r.orient_sets);
+}
 
 // The options of the speed benchmarks, on `bench` itself and on each of its speed subcommands.
 void add_speed_options(CLI::App* c, BenchOptions& bench, std::vector<std::string>& sets) {
@@ -96,15 +116,28 @@ int run_params(bool markdown) {
       }
       return out;
     };
-    std::printf("| name | default | paper | meaning |\n|---|---|---|---|\n");
-    for (const ParamInfo& i : describe_params(defaults))
-      std::printf("| `%s` | `%s` | %s | %s |\n", i.name.c_str(), i.value.c_str(), i.section.c_str(),
-                  cell(i.description).c_str());
+    auto table = [&](const std::vector<ParamInfo>& rows) {
+      std::printf("| name | default | paper | meaning |\n|---|---|---|---|\n");
+      for (const ParamInfo& i : rows)
+        std::printf("| `%s` | `%s` | %s | %s |\n", i.name.c_str(), i.value.c_str(), i.section.c_str(),
+                    cell(i.description).c_str());
+    };
+    table(describe_params(defaults));
+    std::printf("\n## Orientation\n\nThe fields of `onering::OrientationParams` "
+                "(`libreconstruct/include/onering/reconstruct/orientation.hpp`), set with `--orient-set NAME=VALUE` "
+                "on the commands that orient (orient, soup, repair, reconstruct, analyze and normals with --orient, "
+                "bench orient); docs/reconstruction.md measures each.\n\n");
+    table(describe_orientation_params(OrientationParams{}));
     return kOk;
   }
-  std::printf("%-24s %-22s %-7s %s\n", "name", "default", "section", "meaning");
-  for (const ParamInfo& i : describe_params(defaults))
-    std::printf("%-24s %-22s %-7s %s\n", i.name.c_str(), i.value.c_str(), i.section.c_str(), i.description.c_str());
+  auto table = [](const std::vector<ParamInfo>& rows) {
+    std::printf("%-26s %-22s %-7s %s\n", "name", "default", "section", "meaning");
+    for (const ParamInfo& i : rows)
+      std::printf("%-26s %-22s %-7s %s\n", i.name.c_str(), i.value.c_str(), i.section.c_str(), i.description.c_str());
+  };
+  table(describe_params(defaults));
+  std::printf("\norientation (--orient-set NAME=VALUE, on the commands that orient):\n");
+  table(describe_orientation_params(OrientationParams{}));
   return kOk;
 }
 }  // namespace
@@ -138,7 +171,7 @@ int run_command(int argc, char** argv) {
       "Run 'onering COMMAND --help' for a command's options.");
 
   AnalyzeOptions analyze;
-  InputRegistration analyze_in{&analyze.in, {}};
+  InputRegistration analyze_in{&analyze.in, {}, {}};
   CLI::App* a = app.add_subcommand("analyze",
                                    "Full analysis: normal, one-ring, shape class, feature size, scores, "
                                    "confidence per point, written as PLY");
@@ -148,9 +181,10 @@ int run_command(int argc, char** argv) {
   a->add_flag("--orient", analyze.orient, "Orient the normals consistently outward (as 'onering orient')");
   a->add_flag("--ascii", analyze.ascii, "ASCII PLY instead of binary");
   add_analysis_input(a, analyze_in);
+  add_orientation_params(a, analyze_in.orient_sets);
 
   OrientOptions orient;
-  InputRegistration orient_in{&orient.in, {}};
+  InputRegistration orient_in{&orient.in, {}, {}};
   CLI::App* o = app.add_subcommand("orient",
                                    "The analysis with consistently outward normals, propagated over the one-ring "
                                    "graph; points that could not be oriented with confidence are flagged");
@@ -160,9 +194,10 @@ int run_command(int argc, char** argv) {
   o->add_option("--rings", orient.rings, "Also write the one-rings, counter-clockwise about the oriented normals");
   o->add_flag("--ascii", orient.ascii, "ASCII PLY instead of binary");
   add_analysis_input(o, orient_in);
+  add_orientation_params(o, orient_in.orient_sets);
 
   SmoothOptions smooth;
-  InputRegistration smooth_in{&smooth.in, {}};
+  InputRegistration smooth_in{&smooth.in, {}, {}};
   CLI::App* sm = app.add_subcommand("smooth", "One-ring filtering (section 8.1): each point moves towards the mean of "
                                               "its one-ring, repeated; writes the analysis of the smoothed points");
   sm->add_option("-o,--output", smooth.output, "Output PLY, as analyze writes it (same points, same order)")->required();
@@ -190,7 +225,7 @@ int run_command(int argc, char** argv) {
 
 #ifdef ONERING_WITH_CGAL
   RepairOptions repair;
-  InputRegistration repair_in{&repair.in, {}};
+  InputRegistration repair_in{&repair.in, {}, {}};
   CLI::App* rp = app.add_subcommand("repair", "A watertight mesh of any genus: the oriented one-ring soup wrapped by "
                                               "CGAL's 3D alpha wrapping (section 8.1's volumetric repair)");
   rp->add_option("-o,--output", repair.output, "Output mesh: .ply .off .obj .stl (closed, 2-manifold, outward normals)")
@@ -205,13 +240,14 @@ int run_command(int argc, char** argv) {
   rp->add_option("--report", repair.report, "Also write the report as JSON");
   rp->add_flag("--ascii", repair.ascii, "ASCII PLY instead of binary");
   add_analysis_input(rp, repair_in);
+  add_orientation_params(rp, repair_in.orient_sets);
 #else
   // Without CGAL there is no repair: not listed, and a clear usage error when called.
   CLI::App* rp = app.add_subcommand("repair", "")->group("")->allow_extras()->prefix_command();
 #endif
 
   SoupOptions soup;
-  InputRegistration soup_in{&soup.in, {}};
+  InputRegistration soup_in{&soup.in, {}, {}};
   CLI::App* sp = app.add_subcommand("soup", "The one-ring triangle soup: every one-ring a fan of triangles, merged, "
                                             "oriented by the outward normals, over the distinct input points");
   sp->add_option("-o,--output", soup.output, "Output mesh: .ply .off .obj .stl (vertices = distinct input points in "
@@ -222,9 +258,10 @@ int run_command(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   sp->add_flag("--ascii", soup.ascii, "ASCII PLY instead of binary");
   add_analysis_input(sp, soup_in);
+  add_orientation_params(sp, soup_in.orient_sets);
 
   ReconstructOptions recon;
-  InputRegistration recon_in{&recon.in, {}};
+  InputRegistration recon_in{&recon.in, {}, {}};
   CLI::App* rc = app.add_subcommand("reconstruct",
                                     "Watertight genus-0 mesh through the points by spherical embedding (section "
                                     "8.1): the analysis, outward orientation, sphere, convex hull, edge swaps");
@@ -235,9 +272,10 @@ int run_command(int argc, char** argv) {
   rc->add_option("--report", recon.report, "Also write the report as JSON");
   rc->add_flag("--ascii", recon.ascii, "ASCII PLY instead of binary");
   add_analysis_input(rc, recon_in);
+  add_orientation_params(rc, recon_in.orient_sets);
 
   NormalsOptions normals;
-  InputRegistration normals_in{&normals.in, {}};
+  InputRegistration normals_in{&normals.in, {}, {}};
   CLI::App* n = app.add_subcommand("normals", "Normals only, by the paper's method or a fitting baseline");
   n->add_option("-o,--output", normals.output, "Output PLY (x y z nx ny nz)")->required();
   n->add_option("-m,--method", normals.method, "onering (default), svd, quadratic or cubic")
@@ -249,12 +287,13 @@ int run_command(int argc, char** argv) {
   n->add_flag("--timing", normals.timing,
               "Print 'TIMING load_s=.. compute_s=.. write_s=..' on stdout (the referee's peer contract)");
   add_analysis_input(n, normals_in);
+  add_orientation_params(n, normals_in.orient_sets);
 
   InfoOptions info;
   CLI::App* i = app.add_subcommand("info", "Describe a point file or a one-rings file");
   i->add_option("input", info.input, "Point or rings file")->required();
 
-  CLI::App* p = app.add_subcommand("params", "List every analysis parameter with its default and paper section");
+  CLI::App* p = app.add_subcommand("params", "List every analysis and orientation parameter with its default and paper section");
   bool params_markdown = false;
   p->add_flag("--markdown", params_markdown, "As a Markdown table (docs/parameters.md is made with it)");
 
@@ -354,6 +393,8 @@ int run_command(int argc, char** argv) {
   b_orient->add_option("--peer-k", orient_bench.peer_k, "k of the peers (default 18)")->check(CLI::Range(3, 1000));
   b_orient->add_flag("--strict", orient_bench.strict, "Exit 1 when a claim fails");
   add_analysis_params(b_orient, orient_bench.params, orient_sets);
+  std::vector<std::string> orient_bench_orient_sets;
+  add_orientation_params(b_orient, orient_bench_orient_sets);
   add_common(b_orient, orient_bench.common);
   BenchSmoothOptions smooth_bench;  // bench smooth: one-ring filtering against the peers (cmd_bench_smooth.cpp)
   std::vector<std::string> smooth_sets;
@@ -490,6 +531,7 @@ int run_command(int argc, char** argv) {
       }
       if (b_orient->parsed()) {
         apply_sets(orient_bench.params, orient_sets);
+        apply_orient_sets(orient_bench.orientation, orient_bench_orient_sets);
         return run_bench_orient(orient_bench);
       }
       if (b_smooth->parsed()) {

@@ -139,6 +139,32 @@ TEST(Cli, ParamsListsThePapersDefaults) {
   EXPECT_NE(r.out.find("0.95 "), std::string::npos);  // the validation dot of section 4
 }
 
+TEST(Cli, OrientationParametersReachTheOrientation) {
+  test::TempDir dir;
+  test::write_file(dir / "torus.xyz", torus_xyz(40, 20));
+  const std::string in = (dir / "torus.xyz").string(), out = (dir / "o.ply").string();
+  const CliRun plain = run("orient " + in + " -o " + out);
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  EXPECT_NE(plain.out.find(" 0 point(s) could not be oriented"), std::string::npos) << plain.out;
+  // A volume ratio of 1 leaves no component a decided outside: every point is flagged.
+  const CliRun all = run("orient " + in + " -o " + out + " --orient-set min_volume_ratio=1");
+  ASSERT_EQ(all.code, 0) << all.out;
+  EXPECT_NE(all.out.find("800 point(s) could not be oriented"), std::string::npos) << all.out;
+  // Bad names and values are usage errors that name what was wrong, before any input is read.
+  struct Case {
+    std::string set, must_contain;
+  };
+  for (const Case& c : {Case{"no_such=1", "no_such"}, Case{"visibility_step=0", "visibility_step"},
+                        Case{"min_component=-3", "min_component"}, Case{"visibility_weight", "NAME=VALUE"},
+                        Case{"winding_weight=lots", "winding_weight"}}) {
+    const CliRun r = run("orient missing.xyz -o " + out + " --orient-set " + c.set);
+    EXPECT_EQ(r.code, 2) << c.set << ": " << r.out;
+    EXPECT_NE(r.out.find(c.must_contain), std::string::npos) << r.out;
+  }
+  // Only the commands that orient take them.
+  EXPECT_EQ(run("smooth " + in + " -o " + out + " --orient-set visibility_weight=0").code, 2);
+}
+
 TEST(Cli, TheParametersPageIsTheCommandsTable) {
   // docs/parameters.md says its table is `onering params --markdown`; a field added without
   // regenerating it (as noise_up_* once were) fails here.

@@ -3,6 +3,7 @@
 // flags.
 
 #include "onering/analysis/analyze.hpp"
+#include "onering/core/error.hpp"
 #include "onering/evaluation/mesh_cases.hpp"
 #include "onering/evaluation/orientation_metrics.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
@@ -275,6 +276,31 @@ TEST(Orientation, AcrossAGapTheVisibilityLinesDoNotReadTheOtherPart) {
     EXPECT_LE(with, ps.size() / 1000) << "seed " << seed << ": " << with << " wrong, " << before << " without the test";
     // The case must still be one that the lines misread without the test.
     EXPECT_GE(before, ps.size() / 100) << "seed " << seed;
+  }
+}
+
+TEST(OrientationParams, EveryFieldReadsBackWhatItsTableSays) {
+  // Each field set from its own listed value leaves the table unchanged, and setting one field
+  // to another value changes that field's entry alone.
+  const std::vector<ParamInfo> defaults = describe_orientation_params(OrientationParams{});
+  ASSERT_GE(defaults.size(), 20u);
+  OrientationParams p;
+  for (const ParamInfo& f : defaults) set_orientation_param(p, f.name, f.value);
+  const std::vector<ParamInfo> again = describe_orientation_params(p);
+  for (std::size_t i = 0; i < defaults.size(); ++i) EXPECT_EQ(again[i].value, defaults[i].value) << defaults[i].name;
+  set_orientation_param(p, "visibility_geodesic_ratio", "1.5");
+  EXPECT_EQ(p.visibility_geodesic_ratio, 1.5);
+  set_orientation_param(p, "refine_sweeps", "3");
+  EXPECT_EQ(p.refine_sweeps, 3);
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_THROW(set_orientation_param(p, "no_such_field", "1"), ParameterError);
+  EXPECT_THROW(set_orientation_param(p, "winding_weight", "half"), ParameterError);
+  EXPECT_THROW(set_orientation_param(p, "min_component", "-1"), ParameterError);
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"visibility_step", "0"}, {"confidence_floor", "2"}, {"convexity_weight", "-1"}, {"min_agreement", "1.5"}}) {
+    OrientationParams q;
+    set_orientation_param(q, name, value);
+    EXPECT_THROW(q.validate(), ParameterError) << name << " = " << value;
   }
 }
 

@@ -14,6 +14,7 @@
 /// minimum cut of those readings against the votes turns such regions back.
 
 #include "onering/analysis/point_analysis.hpp"
+#include "onering/core/param_table.hpp"
 #include "onering/core/point_set.hpp"
 #include "onering/core/run_control.hpp"
 
@@ -21,6 +22,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 namespace onering {
@@ -93,7 +95,17 @@ struct OrientationParams {
   /// A point is flagged as not confidently oriented when the weighted vote of its neighbours for
   /// its final sign is below this fraction of their total weight (a local conflict).
   double min_agreement = 0.0;
+
+  /// \throws ParameterError naming the first field outside its range.
+  void validate() const;
 };
+
+/// Every field of OrientationParams with its value, for `onering params` and docs/parameters.md.
+std::vector<ParamInfo> describe_orientation_params(const OrientationParams& p);
+
+/// Sets the field `name` from text (`--orient-set name=value`).
+/// \throws ParameterError for an unknown name or a value that does not parse.
+void set_orientation_param(OrientationParams& p, std::string_view name, std::string_view value);
 
 struct OrientationResult {
   std::vector<Eigen::Vector3d> normals;  ///< N unit normals, oriented (copies as their first)
