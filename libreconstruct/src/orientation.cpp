@@ -349,6 +349,8 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
           const double t = p.visibility_start + k * p.visibility_step;
           std::uint32_t j = 0;
           if (!all.nearest_within(pos[i] + side * t * h * a.normals[i], r2, j)) continue;
+          // An exact copy is not a vertex of the graph; its first is.
+          if (!a.first_of.empty()) j = a.first_of[j];
           // The first point met decides, as a line of sight stops there.
           return walk.near(j) || walk.within(i, j, p.visibility_geodesic_ratio * (pos[j] - pos[i]).norm() + h);
         }

@@ -218,6 +218,27 @@ TEST(Orientation, AThinTailIsNotTurnedOver) {
   EXPECT_GE(turned_without, 2u);
 }
 
+TEST(Orientation, PointsGivenTwiceAreOrientedAsPointsGivenOnce) {
+  // A thin tail (where the visibility lines decide) with every point given twice. The copies are
+  // not vertices of the graph; a line that meets one must count as meeting its first, whichever
+  // of the two the kd-tree returns, so the result is the one for the points given once.
+  PointSet once;
+  std::vector<Eigen::Vector3d> truth;
+  ball_with_tail(once, truth, 20000, 0.011, 2);
+  PointSet twice = once;
+  for (std::size_t i = 0; i < once.size(); ++i) twice.positions.push_back(once.positions[i]);
+  const PointAnalysis a1 = analyze(once, {}, {}), a2 = analyze(twice, {}, {});
+  for (std::size_t i = 0; i < once.size(); ++i) ASSERT_EQ(a1.normals[i], a2.normals[i]) << "the analysis differs at " << i;
+  const OrientationResult r1 = orient_normals(once, a1, {}, {}), r2 = orient_normals(twice, a2, {}, {});
+  ASSERT_GT(r1.visibility_turned, 0u);  // the lines decide here
+  EXPECT_EQ(r2.visibility_turned, r1.visibility_turned);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < once.size(); ++i)
+    differ += r1.normals[i] != r2.normals[i] || r1.confident[i] != r2.confident[i] ||
+              r2.normals[i + once.size()] != r2.normals[i];
+  EXPECT_EQ(differ, 0u);
+}
+
 TEST(Orientation, UnderNoiseTheConvexityVoteCountsOnlyWhatIsBeyondTheNoise) {
   // Fandisk's 20 000 uniform points, moved by Gaussian noise of 0.4 and 1.5 point spacings (the
   // referee's noise_low and noise_med at 100 000 points). On a noisy plane the offsets of an
