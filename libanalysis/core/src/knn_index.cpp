@@ -119,36 +119,15 @@ KnnIndex& KnnIndex::operator=(KnnIndex&&) noexcept = default;
 std::size_t KnnIndex::size() const { return impl_->cloud.pts.size(); }
 
 namespace {
-// A result set that only asks whether anything lies nearer than r2: nanoflann prunes every cell
-// beyond r2, and the first point inside ends the search (addPoint returning false).
-class AnyWithin {
+// A result set for the point nearest to q inside r2: nanoflann prunes every cell beyond the best
+// so far (at first r2). Asked only whether anything lies inside (first_only), the first point
+// inside ends the search (addPoint returning false).
+class Within {
  public:
   using DistanceType = double;
   using IndexType = std::uint32_t;
   using CountType = std::size_t;
-  explicit AnyWithin(double r2) : r2_(r2) {}
-  [[nodiscard]] std::size_t size() const { return found_ ? 1 : 0; }
-  [[nodiscard]] bool full() const { return true; }
-  bool addPoint(double dist, std::uint32_t) {
-    if (dist < r2_) found_ = true;
-    return !found_;
-  }
-  [[nodiscard]] double worstDist() const { return r2_; }
-  [[nodiscard]] bool found() const { return found_; }
-
- private:
-  double r2_;
-  bool found_ = false;
-};
-
-// The nearest point nearer than r2: as AnyWithin, every cell beyond the best so far (at first r2)
-// is pruned, so that a query far from all points costs as little.
-class NearestWithin {
- public:
-  using DistanceType = double;
-  using IndexType = std::uint32_t;
-  using CountType = std::size_t;
-  explicit NearestWithin(double r2) : best_(r2) {}
+  Within(double r2, bool first_only) : best_(r2), first_only_(first_only) {}
   [[nodiscard]] std::size_t size() const { return found_ ? 1 : 0; }
   [[nodiscard]] bool full() const { return true; }
   bool addPoint(double dist, std::uint32_t i) {
@@ -157,7 +136,7 @@ class NearestWithin {
       index_ = i;
       found_ = true;
     }
-    return true;
+    return !(first_only_ && found_);
   }
   [[nodiscard]] double worstDist() const { return best_; }
   [[nodiscard]] bool found() const { return found_; }
@@ -165,6 +144,7 @@ class NearestWithin {
 
  private:
   double best_;
+  bool first_only_;
   std::uint32_t index_ = 0;
   bool found_ = false;
 };
@@ -172,7 +152,7 @@ class NearestWithin {
 
 bool KnnIndex::nearest_within(const Eigen::Vector3d& q, double r2, std::uint32_t& idx) const {
   if (size() == 0 || !(r2 > 0)) return false;
-  NearestWithin result(r2);
+  Within result(r2, false);
   impl_->tree.findNeighbors(result, q.data(), nanoflann::SearchParams());
   if (result.found()) idx = result.index();
   return result.found();
@@ -180,7 +160,7 @@ bool KnnIndex::nearest_within(const Eigen::Vector3d& q, double r2, std::uint32_t
 
 bool KnnIndex::any_within(const Eigen::Vector3d& q, double r2) const {
   if (size() == 0 || !(r2 > 0)) return false;
-  AnyWithin result(r2);
+  Within result(r2, true);
   impl_->tree.findNeighbors(result, q.data(), nanoflann::SearchParams());
   return result.found();
 }
