@@ -334,8 +334,9 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       if (!(h > 0)) return;
       const double r2 = p.visibility_radius * p.visibility_radius * h * h;
       // What a line meets must be joined to i over the graph, round a rim, not across a gap
-      // (visibility_geodesic_ratio): within i's two-ring, or by a search.
-      if (geodesic) reach[static_cast<std::size_t>(thread)].mark_two_ring(i);
+      // (visibility_geodesic_ratio): within i's two-ring, or by a search. The two-ring is marked
+      // once a line of i meets something: on a thick part most lines meet nothing.
+      bool two_ring_marked = false;
       auto meets = [&](double side) {
         if (!geodesic) {
           for (int k = 0; k < steps; ++k) {
@@ -351,6 +352,10 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
           if (!all.nearest_within(pos[i] + side * t * h * a.normals[i], r2, j)) continue;
           // An exact copy is not a vertex of the graph; its first is.
           if (!a.first_of.empty()) j = a.first_of[j];
+          if (!two_ring_marked) {
+            walk.mark_two_ring(i);
+            two_ring_marked = true;
+          }
           // The first point met decides, as a line of sight stops there.
           return walk.near(j) || walk.within(i, j, p.visibility_geodesic_ratio * (pos[j] - pos[i]).norm() + h);
         }
