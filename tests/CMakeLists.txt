@@ -12,6 +12,7 @@ add_executable(onering_tests
   # core: point set, kNN, point and mesh I/O, the mesh type
   core/test_point_set.cpp
   core/test_knn_index.cpp
+  core/test_winding_tree.cpp
   core/test_point_io.cpp
   core/test_mesh_io.cpp
   core/test_mesh.cpp

@@ -7,6 +7,7 @@ onering_add_library(onering_core core
   src/point_set.cpp
   src/knn_index.cpp
   src/param_table.cpp
+  src/winding_tree.cpp
   src/mesh.cpp
   src/openmesh_messages.cpp
   src/io/point_io.cpp
