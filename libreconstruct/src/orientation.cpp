@@ -9,10 +9,12 @@
 // 3. Refinement: points whose neighbours' weighted vote is against them flip, until none does.
 // 4. Outward: per component, the signed volume of its oriented fan soup; components inside
 //    other components (cavities) by the parity of their nesting, tested with the generalised
-//    winding number.
+//    winding number. A component whose volume does not decide may be two closed parts joined
+//    across a gap, one turned inward: the soup's winding off each point tells them apart.
 // 5. Visibility: on thin parts, where the rings reach round and the votes agree with a side
 //    turned over, each uncertain point reads its outside off the points its normal's line meets;
-//    a minimum cut of the readings against the votes turns such regions back.
+//    a minimum cut of the readings against the votes turns such regions back. A line that met a
+//    wall from outside is vetoed where the soup's winding says the point faces out.
 
 #include "onering/reconstruct/orientation.hpp"
 
@@ -20,6 +22,7 @@
 #include "onering/core/knn_index.hpp"
 #include "onering/core/parallel_for.hpp"
 #include "onering/core/winding_number.hpp"
+#include "onering/core/winding_tree.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
 
 #include "graph_reach.hpp"
@@ -65,9 +68,7 @@ double winding_vote(const OneRings& rings, std::uint32_t i, std::uint32_t j) {
   return v;
 }
 
-struct Triangle {
-  std::uint32_t a, b, c;
-};
+using Triangle = WindingTree::Triangle;
 
 }  // namespace
 
@@ -209,9 +210,13 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   auto normal = [&](std::size_t i) -> Eigen::Vector3d { return sign[i] * a.normals[i]; };
   // The oriented fan soup of a component: triangles (i, r_k, r_k+1) whose geometric normal agrees
   // with i's oriented normal (so gaps and folded wedges are left out).
-  auto fan_soup = [&](const std::vector<std::uint32_t>& m, std::vector<Triangle>& out) {
+  // `groups` gets where each point's fan begins (for the winding tree, which keeps a fan together).
+  auto fan_soup = [&](const std::vector<std::uint32_t>& m, std::vector<Triangle>& out,
+                      std::vector<std::uint32_t>& groups) {
     out.clear();
+    groups.clear();
     for (const std::uint32_t i : m) {
+      groups.push_back(static_cast<std::uint32_t>(out.size()));
       const auto ring = a.rings.ring(i);
       if (ring.size() < 3) continue;
       for (std::size_t k = 0; k < ring.size(); ++k) {
@@ -221,6 +226,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
         if (f.dot(normal(i)) > 0) out.push_back({i, b, c});
       }
     }
+    groups.push_back(static_cast<std::uint32_t>(out.size()));
   };
   auto sample = [](const std::vector<std::uint32_t>& m, std::size_t count) {
     std::vector<std::uint32_t> s;
@@ -231,29 +237,105 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   // Winding number of a soup at q.
   auto winding_at = [&](const std::vector<Triangle>& soup, const Eigen::Vector3d& q) {
     double w = 0;
-    for (const Triangle& t : soup) w += triangle_winding(q, pos[t.a], pos[t.b], pos[t.c]);
+    for (const Triangle& t : soup) w += triangle_winding(q, pos[t[0]], pos[t[1]], pos[t[2]]);
     return w;
   };
-  std::vector<char> flip(comp.count, 0), ambiguous(comp.count, 0), large(comp.count, 0);
+  // Turns over the points of component c that lie on closed parts facing inward, by the winding
+  // number of its soup at winding_offset spacings on either side of each point. A part
+  // oriented outward winds m (the fans' overlap) on its inner side and 0 on its outer side; one
+  // turned inward winds 0 and -m. So (w_in + w_out) / (w_in - w_out) reads +1 on the first and
+  // -1 on the second, whatever the overlap, and about 0 on an open sheet or across a thin part.
+  // The readings and the edges' agreement go into a minimum cut, as in the visibility step, so
+  // that the parts part where the votes are weakest (the edges across the gap). Returns the
+  // number of points turned; undo marks them.
   std::vector<std::vector<Triangle>> soups(comp.count);
-  for (std::size_t c = 0; c < comp.count; ++c) {
-    large[c] = members[c].size() >= p.min_component;
-    if (!large[c]) continue;
-    fan_soup(members[c], soups[c]);
-    // The signed volume of the oriented soup about the component's centroid: positive when the
-    // normals point out of the volume it encloses. Overlapping fans only scale it. Against the
-    // sum of the absolute contributions, it also says how decided it is: close to 0 for a flat
-    // or otherwise open sheet, which has no outside.
+  std::vector<std::vector<std::uint32_t>> fans(comp.count);  // where each point's fan begins in its soup
+  auto winding_tree = [&](std::size_t c) { return WindingTree(pos, soups[c], fans[c]); };
+  // Point i's reading of its component's soup (oriented by sign, before the outward test): +1
+  // when i faces out of a closed part, -1 when it faces into one, 0 when it cannot tell (an open
+  // sheet, a thin part, readings under winding_min_reading in size). The caps shorten the offset
+  // on the side of +normal(i) (ahead) or -normal(i) (behind); lengths.
+  auto winding_reading = [&](const WindingTree& tree, std::uint32_t i, double ahead_cap = INFINITY,
+                             double behind_cap = INFINITY) {
+    if (!(spacing[i] > 0)) return 0.0;
+    const double off = p.winding_offset * spacing[i];
+    const double w_in = tree.at(pos[i] - std::min(off, behind_cap) * normal(i));
+    const double w_out = tree.at(pos[i] + std::min(off, ahead_cap) * normal(i));
+    const double jump = w_in - w_out;
+    // One layer of fans winds 1 more on its inner side than on its outer; much less than that,
+    // and the two offsets do not have the soup between them.
+    if (jump < 0.5) return 0.0;
+    const double d = (w_in + w_out) / jump;
+    return std::abs(d) >= p.winding_min_reading ? std::clamp(d, -1.0, 1.0) : 0.0;
+  };
+  std::vector<std::uint8_t> undo(n, 0);
+  auto turn_inward_parts = [&](std::size_t c) -> std::size_t {
+    const std::vector<std::uint32_t>& m = members[c];
+    const WindingTree tree = winding_tree(c);
+    std::vector<double> reading(m.size(), 0.0);
+    parallel_for(m.size(), part_of(control, 0.5, 0.8),
+                 [&](std::size_t k, int) { reading[k] = winding_reading(tree, m[k]); });
+    if (std::none_of(reading.begin(), reading.end(), [](double d) { return d < 0; })) return 0;
+    detail::MinCut cut(n);
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      const std::uint32_t i = m[k];
+      for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+        const std::uint32_t j = g.targets[e];
+        if (j > i) cut.add_edge(i, j, std::max(0.0, vote[e] * sign[i] * sign[j]));
+      }
+      if (reading[k] > 0) cut.add_source(i, p.inward_part_weight * reading[k]);
+      if (reading[k] < 0) cut.add_sink(i, -p.inward_part_weight * reading[k]);
+    }
+    cut.solve();
+    std::size_t turned = 0;
+    for (const std::uint32_t i : m) {
+      undo[i] = cut.sink_side(i);
+      if (undo[i]) {
+        sign[i] = static_cast<std::int8_t>(-sign[i]);
+        ++turned;
+      }
+    }
+    return turned;
+  };
+  std::vector<char> flip(comp.count, 0), ambiguous(comp.count, 0), large(comp.count, 0);
+  // The signed volume of component c's oriented soup about its centroid, over the sum of its
+  // triangles' absolute contributions: positive when the normals point out of the volume it
+  // encloses (overlapping fans only scale it), close to 0 for a flat or otherwise open sheet,
+  // which has no outside.
+  auto volume_ratio = [&](std::size_t c) {
+    fan_soup(members[c], soups[c], fans[c]);
     Eigen::Vector3d o = Eigen::Vector3d::Zero();
     for (const std::uint32_t i : members[c]) o += pos[i];
     o /= static_cast<double>(members[c].size());
     double volume = 0, magnitude = 0;
     for (const Triangle& t : soups[c]) {
-      const double v = (pos[t.a] - o).dot((pos[t.b] - o).cross(pos[t.c] - o));
+      const double v = (pos[t[0]] - o).dot((pos[t[1]] - o).cross(pos[t[2]] - o));
       volume += v;
       magnitude += std::abs(v);
     }
-    const double ratio = magnitude > 0 ? volume / magnitude : 0.0;
+    return magnitude > 0 ? volume / magnitude : 0.0;
+  };
+  for (std::size_t c = 0; c < comp.count; ++c) {
+    large[c] = members[c].size() >= p.min_component;
+    if (!large[c]) continue;
+    double ratio = volume_ratio(c);
+    // Two closed parts that a few noisy rings join across a gap are one component, and when the
+    // facing walls' normals agreed one part turned inward: its volume cancels the other's. The
+    // winding of the soup just off each point tells the parts apart (turn_inward_parts).
+    if (std::abs(ratio) < p.min_volume_ratio && p.inward_part_weight > 0) {
+      const std::size_t turned = turn_inward_parts(c);
+      if (turned > 0) {
+        const double again = volume_ratio(c);
+        if (std::abs(again) >= p.min_volume_ratio) {
+          ratio = again;
+          r.inward_parts_turned += turned;
+        } else {
+          for (const std::uint32_t i : members[c])
+            if (undo[i]) sign[i] = static_cast<std::int8_t>(-sign[i]);
+          ratio = volume_ratio(c);
+        }
+      }
+    }
     ambiguous[c] = std::abs(ratio) < p.min_volume_ratio;
     flip[c] = ratio < 0;
   }
@@ -306,6 +388,7 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
   // fixed each component's sign; they join the votes in one minimum cut, which turns over whole
   // regions where their readings outweigh the agreement along their border.
   std::vector<std::int8_t> outward(n, 0);  // +1: +n_i is the clear side, -1: -n_i is
+  std::vector<std::uint32_t> met(n, 0);    // with a reading: the point the other side's line met first
   if (p.visibility_weight > 0 && !seeds.empty()) {
     const KnnIndex all(pos);
     const int steps = p.visibility_step > 0 && p.visibility_reach >= p.visibility_start
@@ -357,18 +440,52 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
             two_ring_marked = true;
           }
           // The first point met decides, as a line of sight stops there.
-          return walk.near(j) || walk.within(i, j, p.visibility_geodesic_ratio * (pos[j] - pos[i]).norm() + h);
+          const bool joined =
+              walk.near(j) || walk.within(i, j, p.visibility_geodesic_ratio * (pos[j] - pos[i]).norm() + h);
+          if (joined) met[i] = j;
+          return joined;
         }
         return false;
       };
-      const bool ahead = meets(1.0), behind = meets(-1.0);
+      const bool ahead = meets(1.0);
+      const std::uint32_t met_ahead = met[i];
+      const bool behind = meets(-1.0);
       if (ahead != behind) outward[i] = ahead ? -1 : 1;
+      if (ahead) met[i] = met_ahead;
     });
     // Only a reading against a point's sign can turn anything over: without one the cut is
     // empty, and the graph is not built.
     auto reading = [&](std::uint32_t i) {
       return large[comp.label[i]] ? outward[i] * sign[i] * (flip[comp.label[i]] ? -1 : 1) : 0;
     };
+    // The veto. A line from inside a thin part meets its far wall from inside, and that wall
+    // faces away along the line. A met wall that faces back was seen from outside: across a gap
+    // that a few noisy rings bridge (the graph's walk then goes over the bridge), or the body's
+    // own tail at a concave junction; or it is turned over with the whole thin part, which only
+    // the winding can tell apart. So such a reading is dropped where the point's winding says
+    // it faces out of a closed part.
+    if (p.visibility_winding_veto) {
+      std::vector<std::uint32_t> facing;
+      for (const std::uint32_t i : seeds) {
+        if (reading(i) >= 0) continue;
+        const std::uint32_t j = met[i];
+        const Eigen::Vector3d along = -outward[i] * a.normals[i];
+        if ((flip[comp.label[j]] ? -1.0 : 1.0) * sign[j] * a.normals[j].dot(along) < 0) facing.push_back(i);
+      }
+      std::vector<std::optional<WindingTree>> trees(comp.count);
+      for (const std::uint32_t i : facing)
+        if (!trees[comp.label[i]]) trees[comp.label[i]].emplace(winding_tree(comp.label[i]));
+      parallel_for(facing.size(), part_of(control, 0.95, 0.98), [&](std::size_t k, int) {
+        const std::uint32_t i = facing[k];
+        const std::size_t c = comp.label[i];
+        // Short of the met point, so that the reading does not cross into the part it met.
+        const double cap = 0.5 * (pos[met[i]] - pos[i]).norm();
+        const bool met_ahead = sign[i] * -outward[i] > 0;  // met along +normal(i)
+        const double d =
+            met_ahead ? winding_reading(*trees[c], i, cap, INFINITY) : winding_reading(*trees[c], i, INFINITY, cap);
+        if ((flip[c] ? -1.0 : 1.0) * d > 0) outward[i] = 0;
+      });
+    }
     if (std::any_of(seeds.begin(), seeds.end(), [&](std::uint32_t i) { return reading(i) < 0; })) {
       detail::MinCut cut(n);
       for (const std::uint32_t i : seeds) {

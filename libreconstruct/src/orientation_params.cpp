@@ -19,7 +19,8 @@ const std::vector<Field>& fields() {
   static const std::vector<Field> table = {
       real_param<P>("winding_weight", "-", "weight of an edge's ring-winding vote against its normals' dot product",
                     &P::winding_weight),
-      real_param<P>("convexity_weight", "-", "weight of an edge's convexity vote (each end on the same side of the other's tangent plane)",
+      real_param<P>("convexity_weight", "-",
+                    "weight of an edge's convexity vote (each end on the same side of the other's tangent plane)",
                     &P::convexity_weight),
       real_param<P>("convexity_noise_clearance", "-",
                     "under noise an offset counts only beyond this many sigmas of a height difference",
@@ -29,30 +30,49 @@ const std::vector<Field>& fields() {
       real_param<P>("confidence_floor", "-", "confidence given to the least confident points, so that they still vote",
                     &P::confidence_floor),
       int_param<P>("refine_sweeps", "-", "sweeps of local refinement after the propagation", &P::refine_sweeps),
-      real_param<P>("min_volume_ratio", "-",
-                    "a component whose soup's signed volume is below this share of its absolute sum is flagged (no outside)",
-                    &P::min_volume_ratio),
-      real_param<P>("visibility_weight", "-", "weight of a visibility reading in the minimum cut (0: no visibility step)",
-                    &P::visibility_weight),
-      real_param<P>("visibility_anchor", "-", "every point's price for turning over in that cut", &P::visibility_anchor),
+      real_param<P>(
+          "min_volume_ratio", "-",
+          "a component whose soup's signed volume is below this share of its absolute sum is flagged (no outside)",
+          &P::min_volume_ratio),
+      real_param<P>("inward_part_weight", "-",
+                    "weight of a winding reading when an undecided component's inward-facing parts are turned (0: off)",
+                    &P::inward_part_weight),
+      real_param<P>("winding_offset", "-",
+                    "the soup's winding is read this many ring spacings off each point, both sides",
+                    &P::winding_offset),
+      real_param<P>("winding_min_reading", "-",
+                    "winding readings (+1 faces out, -1 faces in) below this in size do not count",
+                    &P::winding_min_reading),
+      real_param<P>("visibility_weight", "-",
+                    "weight of a visibility reading in the minimum cut (0: no visibility step)", &P::visibility_weight),
+      real_param<P>("visibility_anchor", "-", "every point's price for turning over in that cut",
+                    &P::visibility_anchor),
       real_param<P>("visibility_max_confidence", "-", "only points below this confidence cast visibility lines",
                     &P::visibility_max_confidence),
       real_param<P>("visibility_start", "-", "first step of a line, in ring spacings", &P::visibility_start),
       real_param<P>("visibility_reach", "-", "last step of a line, in ring spacings", &P::visibility_reach),
       real_param<P>("visibility_step", "-", "steps of a line, in ring spacings", &P::visibility_step),
-      real_param<P>("visibility_radius", "-", "a step meets a point within this many ring spacings", &P::visibility_radius),
-      real_param<P>("visibility_geodesic_ratio", "-",
-                    "a line's first hit counts when the graph joins it within this x their distance (0: any hit counts)",
-                    &P::visibility_geodesic_ratio),
+      real_param<P>("visibility_radius", "-", "a step meets a point within this many ring spacings",
+                    &P::visibility_radius),
+      real_param<P>(
+          "visibility_geodesic_ratio", "-",
+          "a line's first hit counts when the graph joins it within this x their distance (0: any hit counts)",
+          &P::visibility_geodesic_ratio),
+      bool_param<P>("visibility_winding_veto", "-",
+                    "a reading against a point's sign is dropped where its met point faces back and its soup's winding "
+                    "says it faces out",
+                    &P::visibility_winding_veto),
       int_param<P>("min_component", "-", "components with fewer points are oriented as strays by their nearest points",
                    &P::min_component),
       real_param<P>("stray_reach", "-", "a stray is confident within this many ring spacings of a large component",
                     &P::stray_reach),
       real_param<P>("stray_agreement", "-", "... and with its normal's dot with that point at least this",
                     &P::stray_agreement),
-      int_param<P>("stray_chain_neighbours", "-", "nearest strays through which a confident stray passes its confidence on",
+      int_param<P>("stray_chain_neighbours", "-",
+                   "nearest strays through which a confident stray passes its confidence on",
                    &P::stray_chain_neighbours),
-      real_param<P>("min_agreement", "-", "flagged when the neighbours' weighted vote for a point's sign is below this share",
+      real_param<P>("min_agreement", "-",
+                    "flagged when the neighbours' weighted vote for a point's sign is below this share",
                     &P::min_agreement),
   };
   return table;
@@ -86,6 +106,10 @@ void OrientationParams::validate() const {
   at_least_0("visibility_radius", visibility_radius);
   at_least_0("visibility_geodesic_ratio", visibility_geodesic_ratio);
   at_least_0("stray_reach", stray_reach);
+  at_least_0("inward_part_weight", inward_part_weight);
+  at_least_0("winding_offset", winding_offset);
+  if (!(winding_min_reading >= 0 && winding_min_reading <= 1))
+    fail("winding_min_reading", winding_min_reading, "in [0, 1]");
   if (!(confidence_floor >= 0 && confidence_floor <= 1)) fail("confidence_floor", confidence_floor, "in [0, 1]");
   if (!(min_volume_ratio >= 0 && min_volume_ratio <= 1)) fail("min_volume_ratio", min_volume_ratio, "in [0, 1]");
   if (!(visibility_max_confidence >= 0 && visibility_max_confidence <= 1))

@@ -300,6 +300,43 @@ TEST(Orientation, AcrossAGapTheVisibilityLinesDoNotReadTheOtherPart) {
   }
 }
 
+TEST(Orientation, TwoClosedPartsJoinedAcrossAGapAreEachTurnedOutward) {
+  // Two noisy balls (noise 0.6 point spacings) 2 and 4 spacings apart: a few noisy rings take in
+  // points of the other ball, the two are one component, and where the facing walls' normals
+  // agree one ball turns inward. Its volume cancels the other's, and the outward test flagged
+  // every point; or the visibility lines out of a facing cap met the other ball, joined over the
+  // bridge, and turned the cap over (docs/reconstruction.md, "Parts joined across a gap"). The
+  // winding of the soup tells each ball's side apart, and vetoes such lines. Measured: 33 and 0
+  // of the 20 000 points wrong, against all 20 000 flagged without the winding.
+  const double spacing = std::sqrt(4 * std::numbers::pi * 0.25 / 10000.0);
+  std::size_t split = 0;
+  for (const double gap : {2.0, 4.0}) {
+    PointSet ps;
+    std::vector<Eigen::Vector3d> truth;
+    add_sphere(ps, truth, 10000, 0.5, {0, 0, 0}, 1, 10);
+    add_sphere(ps, truth, 10000, 0.5, {1.0 + gap * spacing, 0, 0}, 1, 11);
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> noise(0.0, 0.6 * spacing);
+    for (Eigen::Vector3d& q : ps.positions) q += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const PointAnalysis a = analyze(ps, {}, {});
+    const NeighbourhoodGraph g = neighbourhood_graph(a);
+    auto wrong = [&](const OrientationParams& op, std::size_t* turned = nullptr) {
+      const OrientationResult r = orient_normals(ps, a, op, {});
+      if (turned) *turned += r.inward_parts_turned;
+      const auto score = evaluation::score_orientation(r.normals, truth, r.confident, g.offsets, g.targets);
+      return score.inward + score.unoriented;
+    };
+    OrientationParams without;
+    without.inward_part_weight = 0;
+    without.visibility_winding_veto = false;
+    const std::size_t with = wrong({}, &split), before = wrong(without);
+    EXPECT_LE(with, ps.size() / 200) << "gap " << gap << ": " << with << " wrong, " << before << " without the winding";
+    // The case must still be one that goes wrong without the winding.
+    EXPECT_GE(before, ps.size() / 20) << "gap " << gap;
+  }
+  EXPECT_GT(split, 0u);  // at least one case was one component with a ball turned inward
+}
+
 TEST(OrientationParams, EveryFieldReadsBackWhatItsTableSays) {
   // Each field set from its own listed value leaves the table unchanged, and setting one field
   // to another value changes that field's entry alone.

@@ -6,12 +6,12 @@
 /// consistent by propagation over the symmetrised one-ring graph: each edge votes for "same" or
 /// "opposite" by the dot product of its two normals, by the convexity of the bend between them,
 /// and, where both rings hold the edge, by whether the two rings wind the same way around it;
-/// votes are weighted by the points' confidence. Each connected component is then turned outward by the signed volume of its
-/// oriented one-ring soup, and components enclosed by others (cavities) by the parity of their
-/// nesting, tested with the generalised winding number. Last, on parts thinner than a few
-/// spacings, where the rings reach round and a whole side can turn over with every vote agreeing,
-/// the uncertain points read their outside off what the lines along their normals meet, and a
-/// minimum cut of those readings against the votes turns such regions back.
+/// votes are weighted by the points' confidence. Each connected component is then turned outward by the signed volume
+/// of its oriented one-ring soup, and components enclosed by others (cavities) by the parity of their nesting, tested
+/// with the generalised winding number; where the volume cannot decide, the soup's winding off each point finds closed
+/// parts that face inward. Last, on parts thinner than a few spacings, where the rings reach round and a whole side can
+/// turn over with every vote agreeing, the uncertain points read their outside off what the lines along their normals
+/// meet, and a minimum cut of those readings against the votes turns such regions back.
 
 #include "onering/analysis/point_analysis.hpp"
 #include "onering/core/param_table.hpp"
@@ -54,6 +54,21 @@ struct OrientationParams {
   /// A component whose oriented soup's signed volume is below this fraction of the sum of its
   /// triangles' absolute contributions has no decided outside (a flat or open sheet): flagged.
   double min_volume_ratio = 0.05;
+  /// Such a component may be two closed parts joined across a gap by a few noisy rings, one of
+  /// them turned inward (the facing walls' normals agree). Each point then reads the winding
+  /// number of the component's oriented fan soup at winding_offset of its ring spacings on both
+  /// sides of it: a part facing outward winds m (the fans' overlap) inside and 0 outside, one
+  /// facing inward 0 and -m, so (w_in + w_out) / (w_in - w_out) reads +1 on the first, -1 on the
+  /// second, about 0 on an open sheet or across a thin part (readings under winding_min_reading
+  /// in size do not count). The readings, inward_part_weight each on the scale of an edge's
+  /// vote, go into a minimum cut with the edge votes; the inward side turns over, and the turn is
+  /// kept when the component's outside is then decided. 0 turns it off.
+  double inward_part_weight = 0.1;
+  /// 3 spacings: at 2 a region turned over that is wider than that reads as facing out (the
+  /// cow's contour slices, 414 -> 498 points inward through the visibility veto below); at 4
+  /// the offset crosses a gap of 2 spacings into the other part (two noisy balls: 401 inward).
+  double winding_offset = 3.0;
+  double winding_min_reading = 0.5;
   /// Visibility (docs/reconstruction.md, "Visibility"): a point whose confidence is below
   /// visibility_max_confidence looks along both directions of its normal, from visibility_start
   /// to visibility_reach of its ring spacings in steps of visibility_step; the line meets a point
@@ -79,6 +94,12 @@ struct OrientationParams {
   /// pi/2 the rim no longer counts (1.5 took the cow's contour slices from 414 to 519 points
   /// inward); 0 turns the test off.
   double visibility_geodesic_ratio = 2.0;
+  /// A reading against a point's sign is dropped when the point its line met faces back along
+  /// the line (a wall seen from outside, or a thin part turned over whole) and the winding of
+  /// the point's component's soup (read as for inward_part_weight) says the point faces out of
+  /// a closed part: the line crossed a gap to another part that a few noisy rings join, or met
+  /// the body's own tail at a concave junction.
+  bool visibility_winding_veto = true;
   /// Components with fewer points (stray points and clusters, e.g. points without a valid
   /// one-ring that no other ring takes in) are oriented as a block by their nearest points of the
   /// large components. Such a point is flagged unless its nearest large-component point is within
@@ -116,6 +137,7 @@ struct OrientationResult {
   std::size_t flipped_components = 0;    ///< turned over by the outward test
   std::size_t ambiguous_components = 0;  ///< whose outward test could not decide (open, flat)
   std::size_t visibility_turned = 0;     ///< points the visibility cut turned over
+  std::size_t inward_parts_turned = 0;   ///< points of inward-facing parts of undecided components turned over
   double seconds = 0;                    ///< time of the orientation itself
 };
 
