@@ -81,16 +81,18 @@ void print_orientation_summary(const OrientationResult& o) {
   if (o.inward_parts_turned > 0)
     std::printf(", %zu point(s) of inward-facing closed parts turned over", o.inward_parts_turned);
   if (o.visibility_turned > 0) std::printf(", %zu point(s) of thin parts turned back by visibility", o.visibility_turned);
+  if (o.winding_turned > 0)
+    std::printf(", %zu single point(s) turned back by the winding around them", o.winding_turned);
   std::printf("; %zu point(s) could not be oriented with confidence (%.2f s)\n", o.unoriented, o.seconds);
 }
 
 std::string orientation_json(const OrientationResult& o) {
   return fmt(
       "{\"components\": %zu, \"stray_points_or_clusters\": %zu, \"turned_outward\": %zu, "
-      "\"open_or_flat\": %zu, \"inward_parts_turned\": %zu, \"visibility_turned\": %zu, \"unoriented\": %zu, "
-      "\"seconds\": %.4f}",
+      "\"open_or_flat\": %zu, \"inward_parts_turned\": %zu, \"visibility_turned\": %zu, \"winding_turned\": %zu, "
+      "\"unoriented\": %zu, \"seconds\": %.4f}",
       o.components, o.small_components, o.flipped_components, o.ambiguous_components, o.inward_parts_turned,
-      o.visibility_turned, o.unoriented, o.seconds);
+      o.visibility_turned, o.winding_turned, o.unoriented, o.seconds);
 }
 
 }  // namespace onering::cli

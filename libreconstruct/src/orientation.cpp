@@ -15,6 +15,8 @@
 //    turned over, each uncertain point reads its outside off the points its normal's line meets;
 //    a minimum cut of the readings against the votes turns such regions back. A line that met a
 //    wall from outside is vetoed where the soup's winding says the point faces out.
+// 6. Single points: one at odds with its neighbours' normals whose normal points into the soup
+//    around it is turned over.
 
 #include "onering/reconstruct/orientation.hpp"
 
@@ -516,6 +518,50 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
     }
   }
 
+  // 6. Single points turned over against their surroundings (a normal 55-65 degrees off beside a
+  // crease, which the convexity vote signs wrong). A point whose normal disagrees with its
+  // neighbours' and points into the soup around it, as the winding reads it winding_offset
+  // spacings to either side (outward, the inner side winds more), is turned over. The offsets
+  // reach past the point's own fan, so the surroundings decide.
+  std::vector<std::uint8_t> wound(n, 0);  // the winding decided its sign
+  if (p.winding_check) {
+    std::vector<std::uint32_t> odd;
+    for (const std::uint32_t v : seeds) {
+      const std::size_t c = comp.label[v];
+      if (!large[c] || ambiguous[c]) continue;
+      double dots = 0;
+      for (std::size_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) dots += normal(v).dot(normal(g.targets[e]));
+      const double edges = static_cast<double>(g.offsets[v + 1] - g.offsets[v]);
+      if (dots < p.winding_check_dot * edges) odd.push_back(v);
+    }
+    if (!odd.empty()) {
+      std::vector<std::optional<WindingTree>> trees(comp.count);
+      for (const std::uint32_t v : odd)
+        if (!trees[comp.label[v]]) {
+          volume_ratio(comp.label[v]);  // the soup again, under the signs the visibility step left
+          trees[comp.label[v]].emplace(winding_tree(comp.label[v]));
+        }
+      std::vector<double> jump(odd.size(), 0.0);
+      parallel_for(odd.size(), part_of(control, 0.98, 0.99), [&](std::size_t k, int) {
+        const std::uint32_t v = odd[k];
+        if (!(spacing[v] > 0)) return;
+        const WindingTree& tree = *trees[comp.label[v]];
+        const Eigen::Vector3d off = p.winding_offset * spacing[v] * normal(v);
+        jump[k] = tree.at(pos[v] - off) - tree.at(pos[v] + off);
+      });
+      for (std::size_t k = 0; k < odd.size(); ++k) {
+        // Most of the fans' layers between the two sides, one way or the other: where the offsets
+        // cross a thin part or reach into another, fewer layers lie between them.
+        if (std::abs(jump[k]) < p.winding_check_jump) continue;
+        wound[odd[k]] = 1;
+        if (jump[k] < 0) {
+          sign[odd[k]] = static_cast<std::int8_t>(-sign[odd[k]]);
+          ++r.winding_turned;
+        }
+      }
+    }
+  }
+
   r.normals.resize(n);
   r.confident.assign(n, 1);
   for (const std::uint32_t v : seeds) {
@@ -576,7 +622,8 @@ OrientationResult orient_normals(const PointSet& points, const PointAnalysis& a,
       sum += p.visibility_weight * outward[v] * (r.normals[v].dot(a.normals[v]) > 0 ? 1.0 : -1.0);
       total += p.visibility_weight;
     }
-    if (total > 0 && sum < p.min_agreement * total) {
+    // Where the winding around a point decided its sign, its neighbours' votes were wrong.
+    if (total > 0 && sum < p.min_agreement * total && !wound[v]) {
       r.confident[v] = 0;
       conflict[v] = 1;
     }

@@ -62,6 +62,16 @@ const std::vector<Field>& fields() {
                     "a reading against a point's sign is dropped where its met point faces back and its soup's winding "
                     "says it faces out",
                     &P::visibility_winding_veto),
+      bool_param<P>(
+          "winding_check", "-",
+          "a point at odds with its neighbours' normals is turned over when it points into the soup around it",
+          &P::winding_check),
+      real_param<P>("winding_check_dot", "-",
+                    "... a point is at odds when its mean normal dot with its graph neighbours is below this",
+                    &P::winding_check_dot),
+      real_param<P>("winding_check_jump", "-",
+                    "... and it turns when the soup winds at least this much more in front of it than behind",
+                    &P::winding_check_jump),
       int_param<P>("min_component", "-", "components with fewer points are oriented as strays by their nearest points",
                    &P::min_component),
       real_param<P>("stray_reach", "-", "a stray is confident within this many ring spacings of a large component",
@@ -108,6 +118,8 @@ void OrientationParams::validate() const {
   at_least_0("stray_reach", stray_reach);
   at_least_0("inward_part_weight", inward_part_weight);
   at_least_0("winding_offset", winding_offset);
+  at_least_0("winding_check_jump", winding_check_jump);
+  if (!(winding_check_dot >= -1 && winding_check_dot <= 1)) fail("winding_check_dot", winding_check_dot, "in [-1, 1]");
   if (!(winding_min_reading >= 0 && winding_min_reading <= 1))
     fail("winding_min_reading", winding_min_reading, "in [0, 1]");
   if (!(confidence_floor >= 0 && confidence_floor <= 1)) fail("confidence_floor", confidence_floor, "in [0, 1]");

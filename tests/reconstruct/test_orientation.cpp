@@ -42,11 +42,12 @@ Oriented orient_and_score(const PointSet& points, const std::vector<Eigen::Vecto
 }
 
 // A case of the bundled mesh with its truth turned outward (the faces' winding may be either).
-evaluation::MeshCase outward_case(const std::string& mesh, evaluation::MeshVariant v, std::size_t n) {
+evaluation::MeshCase outward_case(const std::string& mesh, evaluation::MeshVariant v, std::size_t n,
+                                  std::uint64_t seed = 3) {
   const ReferenceSurface m = evaluation::normalised_mesh(read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / mesh));
   evaluation::MeshCaseParams p;
   p.n = n;
-  p.seed = 3;
+  p.seed = seed;
   evaluation::MeshCase c = evaluation::make_mesh_case(m, v, p);
   if (evaluation::signed_volume(m) < 0)
     for (Eigen::Vector3d& t : c.truth) t = -t;
@@ -335,6 +336,31 @@ TEST(Orientation, TwoClosedPartsJoinedAcrossAGapAreEachTurnedOutward) {
     EXPECT_GE(before, ps.size() / 20) << "gap " << gap;
   }
   EXPECT_GT(split, 0u);  // at least one case was one component with a ball turned inward
+}
+
+TEST(Orientation, ASinglePointAgainstTheWindingAroundItIsTurnedOver) {
+  // Fandisk's uniform samples as `bench orient` draws them (seed 0). One point beside a sharp
+  // crease has a normal 63 degrees off the truth, nearly perpendicular to both faces' mean, and
+  // its neighbours on the two faces vote for opposite signs; the convexity vote signed it wrong
+  // (docs/reconstruction.md, "Single points against the winding"). The fan soup around it winds
+  // more on its true inner side.
+  const evaluation::MeshCase c = outward_case("fandisk.off", evaluation::MeshVariant::Uniform, 20000, 0);
+  const PointAnalysis a = analyze(c.points, {}, {});
+  const NeighbourhoodGraph g = neighbourhood_graph(a);
+  auto wrong = [&](const OrientationParams& op, std::size_t* turned) {
+    const OrientationResult r = orient_normals(c.points, a, op, {});
+    *turned = r.winding_turned;
+    const auto score = evaluation::score_orientation(r.normals, c.truth, r.confident, g.offsets, g.targets);
+    return score.inward + score.unoriented;
+  };
+  OrientationParams without;
+  without.winding_check = false;
+  std::size_t turned = 0, turned_without = 0;
+  const std::size_t with = wrong({}, &turned), before = wrong(without, &turned_without);
+  EXPECT_EQ(turned_without, 0u);
+  EXPECT_GE(before, 1u);  // the case still has its wrong point without the check
+  EXPECT_LT(with, before) << turned << " turned";
+  EXPECT_EQ(with, 0u);
 }
 
 TEST(OrientationParams, EveryFieldReadsBackWhatItsTableSays) {

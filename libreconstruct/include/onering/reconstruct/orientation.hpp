@@ -6,12 +6,14 @@
 /// consistent by propagation over the symmetrised one-ring graph: each edge votes for "same" or
 /// "opposite" by the dot product of its two normals, by the convexity of the bend between them,
 /// and, where both rings hold the edge, by whether the two rings wind the same way around it;
-/// votes are weighted by the points' confidence. Each connected component is then turned outward by the signed volume
-/// of its oriented one-ring soup, and components enclosed by others (cavities) by the parity of their nesting, tested
-/// with the generalised winding number; where the volume cannot decide, the soup's winding off each point finds closed
-/// parts that face inward. Last, on parts thinner than a few spacings, where the rings reach round and a whole side can
-/// turn over with every vote agreeing, the uncertain points read their outside off what the lines along their normals
-/// meet, and a minimum cut of those readings against the votes turns such regions back.
+/// votes are weighted by the points' confidence. Each connected component is then turned outward
+/// by the signed volume of its oriented one-ring soup, and components enclosed by others
+/// (cavities) by the parity of their nesting, tested with the generalised winding number; where
+/// the volume cannot decide, the soup's winding off each point finds closed parts that face
+/// inward. On parts thinner than a few spacings, where the rings reach round and a whole side can
+/// turn over with every vote agreeing, the uncertain points read their outside off what the lines
+/// along their normals meet, and a minimum cut of those readings against the votes turns such
+/// regions back. Last, a single point whose normal points into the soup around it is turned over.
 
 #include "onering/analysis/point_analysis.hpp"
 #include "onering/core/param_table.hpp"
@@ -100,6 +102,19 @@ struct OrientationParams {
   /// a closed part: the line crossed a gap to another part that a few noisy rings join, or met
   /// the body's own tail at a concave junction.
   bool visibility_winding_veto = true;
+  /// Last, a point whose normal disagrees with its neighbours' (mean dot product with its graph
+  /// neighbours' normals below winding_check_dot) is turned over when its normal points into the
+  /// soup of the fans around it: the soup's winding winding_offset spacings behind it is lower
+  /// than in front of it by at least winding_check_jump. The soup has about three layers (each
+  /// triangle lies in the fans of its three corners); where the offsets cross a thin part or
+  /// reach into another part, fewer lie between them. Measured on bench orient (docs/
+  /// reconstruction.md, "Single points against the winding"): a jump of 0.5 cost the cow 9-17
+  /// points on each variant, 2.5 gains it 9 on its contour slices and costs 2 on its uniform case.
+  /// A point the winding decides is not flagged by the conflict test below: its neighbours' votes
+  /// were what it overruled.
+  bool winding_check = true;
+  double winding_check_dot = -0.15;
+  double winding_check_jump = 2.5;
   /// Components with fewer points (stray points and clusters, e.g. points without a valid
   /// one-ring that no other ring takes in) are oriented as a block by their nearest points of the
   /// large components. Such a point is flagged unless its nearest large-component point is within
@@ -137,6 +152,7 @@ struct OrientationResult {
   std::size_t flipped_components = 0;    ///< turned over by the outward test
   std::size_t ambiguous_components = 0;  ///< whose outward test could not decide (open, flat)
   std::size_t visibility_turned = 0;     ///< points the visibility cut turned over
+  std::size_t winding_turned = 0;        ///< single points turned over by the soup's winding around them
   std::size_t inward_parts_turned = 0;   ///< points of inward-facing parts of undecided components turned over
   double seconds = 0;                    ///< time of the orientation itself
 };
