@@ -74,7 +74,7 @@ TEST(WindingTree, AgreesWithTheExactSumAwayFromTheSurface) {
   }
   EXPECT_GT(tested, 400);
   EXPECT_GT(inside, 20);
-  EXPECT_LT(worst, 0.06);  // 0.055 measured; 0.076 to first order only
+  EXPECT_LT(worst, 0.06);  // 0.047 measured, 0.050 grouped
 }
 
 TEST(WindingTree, AHigherAccuracySumsMoreExactly) {

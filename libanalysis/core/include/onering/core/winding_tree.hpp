@@ -8,8 +8,8 @@
 /// summed exactly (winding_number.hpp).
 ///
 /// With the default accuracy of 2 the winding of closed surfaces comes out within 0.06 of the
-/// exact sum at points more than a triangle away (tested: 0.055, and 0.076 to first order alone;
-/// 0.016 at accuracy 4): enough to tell inside from outside, not a quadrature.
+/// exact sum at points more than a triangle away (tested: 0.047, 0.050 with groups of 6; 0.013
+/// at accuracy 4): enough to tell inside from outside, not a quadrature.
 
 #include <Eigen/Core>
 
