@@ -84,6 +84,7 @@ void AnalysisParams::validate() const {
   require(noise_up_steps >= 0 && noise_up_steps <= 64, "noise_up_steps", "in [0, 64]");
   require(noise_up_bias > 0, "noise_up_bias", "> 0");
   require(noise_up_region >= 1, "noise_up_region", ">= 1");
+  require(noise_fit_frame_ratio >= 0 && noise_fit_frame_ratio <= 1, "noise_fit_frame_ratio", "in [0, 1]");
   require(noise_point_gate_threshold >= 0, "noise_point_gate_threshold", ">= 0");
   require(noise_point_feature_ratio >= 0, "noise_point_feature_ratio", ">= 0");
   require(low_noise_gate_min >= 0, "low_noise_gate_min", ">= 0");

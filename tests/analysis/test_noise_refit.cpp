@@ -281,6 +281,26 @@ TEST(NoiseRefit, AGateLargerThanTheNeighbourhoodGatesNothing) {
   }
 }
 
+// noise_fit_frame_ratio: at 1 (the default) every jet keeps its weighted frame; at 0 each takes
+// the PCA frame of all its points. On a smooth noisy sphere that frame is the better one (the
+// nearest points, which the kernel weights most, are mostly noise): 1.90 against 2.00 degrees
+// when this test was written. Where it loses is fine detail (docs/decisions.md, "Noise").
+TEST(NoiseRefit, TheJetsFrameIsTheWeightedOneUnlessAsked) {
+  const PointSet ps = noisy_sphere(8000, 0.02, 7);
+  AnalysisParams never, always;
+  never.noise_fit_frame_ratio = 1.0;
+  always.noise_fit_frame_ratio = 0.0;
+  const PointAnalysis def = analyze(ps, AnalysisParams{}), kept = analyze(ps, never), whole = analyze(ps, always);
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ASSERT_EQ(def.normals[i], kept.normals[i]) << i;
+    moved += whole.normals[i] != def.normals[i];
+  }
+  EXPECT_GT(moved, ps.size() / 2) << "the frame of all the points moves most normals";
+  const double w = rms_error_deg(ps, def), u = rms_error_deg(ps, whole);
+  EXPECT_LT(u, w) << "weighted frame " << w << " deg, all points' " << u << " deg";
+}
+
 TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
   AnalysisParams p;
   set_param(p, "noise_refit", "false");
@@ -300,6 +320,11 @@ TEST(NoiseRefit, ParametersAreCheckedAndSettable) {
   EXPECT_THROW(p.validate(), ParameterError);
   p = {};
   p.noise_fit_k_step = 1.0;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = {};
+  p.noise_fit_frame_ratio = 1.5;
+  EXPECT_THROW(p.validate(), ParameterError);
+  p.noise_fit_frame_ratio = -0.1;
   EXPECT_THROW(p.validate(), ParameterError);
   p = {};
   p.noise_fit_k_min = 50;

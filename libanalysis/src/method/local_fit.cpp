@@ -20,7 +20,8 @@ std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3
   return found;
 }
 
-JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning, std::span<const double> extra) {
+JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditioning, std::span<const double> extra,
+               double max_frame_ratio) {
   JetFit out;
   const std::size_t n = pts.size();
   if (n < 7) return out;
@@ -43,12 +44,21 @@ JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted, bool conditi
   for (std::size_t j = 0; j < n; ++j) wsum += weight_at(j);
   if (!(wsum > 0)) return out;
   // The frame: PCA of the neighbourhood; its smallest axis is the height direction.
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::size_t j = 0; j < n; ++j) c += weight_at(j) * pts[j];
-  c /= wsum;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t j = 0; j < n; ++j) cov.noalias() += weight_at(j) * (pts[j] - c) * (pts[j] - c).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  auto covariance = [&](auto weight) {
+    double sum = 0;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::size_t j = 0; j < n; ++j) c += weight(j) * pts[j], sum += weight(j);
+    c /= sum;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t j = 0; j < n; ++j) cov.noalias() += weight(j) * (pts[j] - c) * (pts[j] - c).transpose();
+    return cov;
+  };
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(covariance(weight_at));
+  // Under strong noise the points the kernel weights most, the nearest, can be a blob of noise
+  // whose PCA hardly knows the surface; the whole neighbourhood's does (docs/decisions.md,
+  // "Noise", the jet's frame).
+  if (weighted && es.eigenvalues()[0] > max_frame_ratio * es.eigenvalues()[1])
+    es.compute(covariance([](std::size_t) { return 1.0; }));
   const Eigen::Vector3d ev = es.eigenvalues();
   // Coincident or collinear points: no surface to fit (the caller keeps its normal).
   if (!(ev[2] > 0) || !(ev[1] > 1e-12 * ev[2])) return out;

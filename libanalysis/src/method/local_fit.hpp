@@ -45,10 +45,13 @@ std::size_t gather_nearest(const KnnIndex& index, std::span<const Eigen::Vector3
 
 /// Fits z = a x^2 + b xy + c y^2 + d x + e y + f in the PCA frame of `pts` (pts[0] = the point),
 /// by least squares; `weighted`: with Epanechnikov weights 1 - (d / R)^2 of the distance d to the
-/// point, R just beyond the farthest point (frame and fit both weighted). `extra`: empty, or one
-/// more weight per point of `pts`, multiplied in (the low-noise stage's agreement of normals).
+/// point, R just beyond the farthest point (the fit and the frame both weighted, but see
+/// max_frame_ratio). `extra`: empty, or one more weight per point of `pts`, multiplied in (the
+/// low-noise stage's agreement of normals). `max_frame_ratio`: a weighted frame whose smallest
+/// PCA variance exceeds this fraction of the middle one (the weighted points are a blob, not a
+/// patch of surface) gives way to the unweighted PCA of all the points; 1 never.
 JetFit fit_jet(std::span<const Eigen::Vector3d> pts, bool weighted = false, bool conditioning = false,
-               std::span<const double> extra = {});
+               std::span<const double> extra = {}, double max_frame_ratio = 1.0);
 
 /// The points the spacing is measured over: the 6 nearest, a hexagon's ring.
 inline constexpr std::size_t kSpacingNeighbours = 6;

@@ -47,7 +47,7 @@ void refit_noisy_neighbourhood(const Eigen::Vector3d& d, std::span<const Eigen::
   std::vector<Eigen::Vector3d> pts(1, d);
   pts.insert(pts.end(), neighbours.begin(), neighbours.begin() + static_cast<std::ptrdiff_t>(kq));
   if (!(noise_gate_value(std::span(pts).first(gate_k + 1), p) > p.noise_point_gate_threshold)) return;
-  const JetFit jet = fit_jet(pts, p.noise_fit_weighted);
+  const JetFit jet = fit_jet(pts, p.noise_fit_weighted, false, {}, p.noise_fit_frame_ratio);
   if (!jet.ok) return;
   if (r.shape == ShapeClass::Edge || r.shape == ShapeClass::Corner) {
     // The bias test compares like with like: the feature's score is a residual over l_a, so the
@@ -145,6 +145,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
   // step 2 compares a point's fit with the median of the same kind of fit, so with weighted
   // refits the samples' weighted residuals are kept too.
   const bool weighted = p.noise_fit_weighted;
+  const double frame = p.noise_fit_frame_ratio;
   std::vector<double> ratio(samples * L, std::numeric_limits<double>::quiet_NaN()), residual(samples * L, 0.0),
       refit_residual(samples * L, 0.0);
   std::vector<Eigen::Vector3d> refit_normal(samples * L, Eigen::Vector3d::Zero());
@@ -159,7 +160,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
       const JetFit f = fit_jet(nb);
       const double radius = std::sqrt(b.d2[k - 1]);
       if (f.ok && radius > 0) {
-        const JetFit fw = weighted ? fit_jet(nb, true) : f;
+        const JetFit fw = weighted ? fit_jet(nb, true, false, {}, frame) : f;
         ratio[s * L + l] = f.residual / radius, residual[s * L + l] = f.residual;
         refit_residual[s * L + l] = fw.ok ? fw.residual : f.residual;
         refit_normal[s * L + l] = fw.ok ? fw.normal : f.normal;
@@ -256,7 +257,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     bool at_chosen = false;
     for (std::size_t l = chosen + 1; l-- > 0;) {
       const std::size_t k = std::min(static_cast<std::size_t>(ladder[l]), found);
-      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
+      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted, false, {}, frame);
       if (!f.ok) continue;
       best = f;  // the smallest size is the last resort
       if (f.residual <= allowed) {
@@ -269,7 +270,7 @@ NoiseRefitReport refit_noisy_normals(const KnnIndex& index, std::span<const Eige
     refitted[s] = 1;
     if (try_up && at_chosen) {
       const std::size_t k = std::min(static_cast<std::size_t>(ladder[up]), found);
-      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted);
+      const JetFit f = fit_jet(std::span<const Eigen::Vector3d>(b.pts.data(), k + 1), weighted, false, {}, frame);
       if (f.ok) {
         up_normal[s] = on_side_of(f.normal, normals[i]);
         change[s] = static_cast<float>((up_normal[s] - normals[i]).squaredNorm() / change_scale);

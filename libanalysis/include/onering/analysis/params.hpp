@@ -273,6 +273,12 @@ struct AnalysisParams {
   /// The refit's jets weight their points by 1 - (d / R)^2 (Epanechnikov; d the distance to the
   /// point, R the neighbourhood's radius); false: unweighted (box) jets.
   bool noise_fit_weighted = true;
+  /// ... in the PCA frame of the weighted points, unless its smallest variance exceeds this
+  /// fraction of the middle one: then in the frame of all of them alike (1: never; 0: always).
+  /// Under strong noise the nearest points, which the kernel weights most, can be a blob whose
+  /// PCA hardly knows the surface. Measured a trade, so off (docs/decisions.md, "Noise", the
+  /// jet's frame): at 0 the referee's cow at noise_med 22.07 -> 21.62 deg, the dragon's 26.44 -> 26.73.
+  double noise_fit_frame_ratio = 1.0;
   /// The cloud's jet size: the smallest of the ladder whose expected normal error from the
   /// noise, 2 sigma / (r sqrt(k)) radians (weighted: as if over two thirds of k), is at most this.
   double noise_normal_error = 0.04;
