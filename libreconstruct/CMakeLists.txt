@@ -4,7 +4,14 @@
 # own below, built only with ONERING_WITH_CGAL.
 onering_add_library(onering_reconstruct reconstruct
   src/neighbourhood_graph.cpp
+  # the outward orientation, one file per step (orientation/state.hpp)
   src/orientation.cpp
+  src/orientation/edge_votes.cpp
+  src/orientation/propagation.cpp
+  src/orientation/outward.cpp
+  src/orientation/visibility.cpp
+  src/orientation/single_points.cpp
+  src/orientation/confidence.cpp
   src/orientation_params.cpp
   src/min_cut.cpp
   src/graph_reach.cpp
