@@ -6,42 +6,53 @@ namespace onering {
 
 NeighbourhoodGraph neighbourhood_graph(const PointAnalysis& a) {
   const std::size_t n = a.size();
-  // Every ring entry i -> j as a directed pair, then both directions, sorted and merged.
+  // Every ring entry i -> j as a directed arc, then both directions, bucketed by their first end
+  // (a counting sort: one global sort of all arcs took most of the orientation's graph time),
+  // each bucket sorted and merged.
   struct Arc {
-    std::uint32_t from, to;
-    std::uint8_t forward;  // 1: from's ring holds to; 0: the reverse of such an entry
+    std::uint32_t to;
+    std::uint8_t forward;  // 1: the bucket's point's ring holds `to`; 0: the reverse of such an entry
   };
-  std::vector<Arc> arcs;
-  arcs.reserve(2 * a.rings.indices.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!a.is_distinct(i)) continue;
-    for (const std::uint32_t j : a.rings.ring(i)) {
-      const std::uint32_t jj = a.first_of.empty() ? j : a.first_of[j];
-      if (jj == i) continue;
-      arcs.push_back({static_cast<std::uint32_t>(i), jj, 1});
-      arcs.push_back({jj, static_cast<std::uint32_t>(i), 0});
+  auto for_each_entry = [&](auto visit) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!a.is_distinct(i)) continue;
+      for (const std::uint32_t j : a.rings.ring(i)) {
+        const std::uint32_t jj = a.first_of.empty() ? j : a.first_of[j];
+        if (jj != i) visit(static_cast<std::uint32_t>(i), jj);
+      }
     }
-  }
-  std::sort(arcs.begin(), arcs.end(), [](const Arc& x, const Arc& y) {
-    return x.from != y.from ? x.from < y.from : x.to != y.to ? x.to < y.to : x.forward < y.forward;
+  };
+  std::vector<std::size_t> start(n + 1, 0);
+  for_each_entry([&](std::uint32_t i, std::uint32_t j) { ++start[i + 1], ++start[j + 1]; });
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<Arc> arcs(start[n]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for_each_entry([&](std::uint32_t i, std::uint32_t j) {
+    arcs[fill[i]++] = {j, 1};
+    arcs[fill[j]++] = {i, 0};
   });
   NeighbourhoodGraph g;
   g.offsets.assign(n + 1, 0);
   g.targets.reserve(arcs.size());
   g.mutual.reserve(arcs.size());
-  for (std::size_t k = 0; k < arcs.size();) {
-    std::size_t e = k;
-    bool fwd = false, back = false;
-    while (e < arcs.size() && arcs[e].from == arcs[k].from && arcs[e].to == arcs[k].to) {
-      (arcs[e].forward ? fwd : back) = true;
-      ++e;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto begin = arcs.begin() + static_cast<std::ptrdiff_t>(start[i]);
+    const auto end = arcs.begin() + static_cast<std::ptrdiff_t>(start[i + 1]);
+    std::sort(begin, end,
+              [](const Arc& x, const Arc& y) { return x.to != y.to ? x.to < y.to : x.forward < y.forward; });
+    for (auto k = begin; k != end;) {
+      auto e = k;
+      bool fwd = false, back = false;
+      while (e != end && e->to == k->to) {
+        (e->forward ? fwd : back) = true;
+        ++e;
+      }
+      g.targets.push_back(k->to);
+      g.mutual.push_back(fwd && back ? 1 : 0);
+      k = e;
     }
-    g.targets.push_back(arcs[k].to);
-    g.mutual.push_back(fwd && back ? 1 : 0);
-    ++g.offsets[arcs[k].from + 1];
-    k = e;
+    g.offsets[i + 1] = static_cast<std::uint32_t>(g.targets.size());
   }
-  for (std::size_t i = 0; i < n; ++i) g.offsets[i + 1] += g.offsets[i];
   return g;
 }
 
