@@ -2,11 +2,13 @@
 
 #include "onering/core/io/point_io.hpp"
 
+#include <unistd.h>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
-#include <unistd.h>
 
 namespace onering::cli {
 
@@ -44,8 +46,20 @@ void check_interrupt() {
 }
 
 Progress::Progress(std::string label, bool quiet)
-    : label_(std::move(label)), show_(!quiet && ::isatty(STDERR_FILENO) != 0),
-      uncaught_(std::uncaught_exceptions()), start_(std::chrono::steady_clock::now()) {}
+    : label_(std::move(label)),
+      show_(!quiet && ::isatty(STDERR_FILENO) != 0),
+      after_s_(progress_after_seconds()),
+      uncaught_(std::uncaught_exceptions()),
+      start_(std::chrono::steady_clock::now()) {}
+
+double progress_after_seconds() {
+  const char* env = std::getenv("ONERING_PROGRESS_AFTER");
+  if (env == nullptr || *env == '\0') return 1.0;
+  char* end = nullptr;
+  const double s = std::strtod(env, &end);
+  // A malformed value must not silence progress or make it flood: it is ignored.
+  return (*end == '\0' && std::isfinite(s) && s >= 0.0) ? s : 1.0;
+}
 
 Progress::~Progress() {
   if (std::uncaught_exceptions() > uncaught_) {
@@ -67,7 +81,7 @@ RunControl Progress::control(int threads) {
 
 void Progress::report(double fraction) {
   const double t = seconds_since(start_);
-  if (t < 1.0 || fraction >= 1.0) return;  // short work stays silent; done() ends the line
+  if (t < after_s_ || fraction >= 1.0) return;  // short work stays silent; done() ends the line
   const int percent = static_cast<int>(fraction * 100.0);
   std::fprintf(stderr, "\r%s: %3d%%  %.1f s", label_.c_str(), percent, t);
   printed_ = true;

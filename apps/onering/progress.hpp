@@ -1,6 +1,8 @@
 #pragma once
 // Progress on stderr for work that takes over a second: a self-updating line, only when stderr
-// is a terminal (never in a pipe or a log file). Silent with --quiet. Every RunControl made here
+// is a terminal (never in a pipe or a log file). Silent with --quiet. ONERING_PROGRESS_AFTER=S
+// (seconds, default 1) moves that second: the tests set 0, so that a stage's line shows however
+// fast the machine is. Every RunControl made here
 // also cancels the work once SIGINT or SIGTERM arrived (docs/robustness.md, "Interrupts").
 
 #include "onering/core/run_control.hpp"
@@ -25,9 +27,14 @@ class Progress {
   void report(double fraction);
   std::string label_;
   bool show_, printed_ = false;
+  double after_s_;  // work shorter than this stays silent
   int uncaught_;  // std::uncaught_exceptions() at construction: the destructor ends a line cut short
   std::chrono::steady_clock::time_point start_;
 };
+
+/// The seconds after which a step's progress shows: ONERING_PROGRESS_AFTER if it is a number
+/// >= 0, else 1.
+double progress_after_seconds();
 
 /// Seconds since `start`.
 double seconds_since(std::chrono::steady_clock::time_point start);

@@ -476,7 +476,8 @@ INSTANTIATE_TEST_SUITE_P(Commands, CleanSphere, ::testing::ValuesIn(command_name
                          [](const auto& i) { return i.param; });
 
 /// Runs onering with stderr on a pseudo-terminal; returns what the terminal showed.
-std::string run_on_terminal(const std::vector<std::string>& args, int& code) {
+/// `progress_after` sets ONERING_PROGRESS_AFTER in the child (empty: unset, the default second).
+std::string run_on_terminal(const std::vector<std::string>& args, int& code, const char* progress_after = "") {
   std::vector<std::string> argv_s{ONERING_CLI};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -487,6 +488,10 @@ std::string run_on_terminal(const std::vector<std::string>& args, int& code) {
   if (pid == 0) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     ::dup2(devnull, 1);  // stdout elsewhere: only stderr is the terminal
+    if (*progress_after == '\0')
+      ::unsetenv("ONERING_PROGRESS_AFTER");
+    else
+      ::setenv("ONERING_PROGRESS_AFTER", progress_after, 1);
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
@@ -506,11 +511,12 @@ std::string run_on_terminal(const std::vector<std::string>& args, int& code) {
 
 TEST(Progress, GoesToStderrOnlyWhenItIsATerminal) {
   test::TempDir dir;
-  write_ply(dir / "sphere.ply", sphere(30000));  // over a second on one thread: progress is due
+  write_ply(dir / "sphere.ply", sphere(30000));
   const std::vector<std::string> args{"analyze", (dir / "sphere.ply").string(), "-o", (dir / "a.ply").string(),
                                       "--threads", "1"};
   int code = -1;
-  const std::string tty = run_on_terminal(args, code);
+  // Progress from the start, so that the line shows however fast the machine is.
+  const std::string tty = run_on_terminal(args, code, "0");
   EXPECT_EQ(code, 0) << tty;
   EXPECT_NE(tty.find("analyze: "), std::string::npos) << tty;
   EXPECT_NE(tty.find("100%"), std::string::npos) << tty;
@@ -520,9 +526,20 @@ TEST(Progress, GoesToStderrOnlyWhenItIsATerminal) {
   EXPECT_NE(piped.out.find("wrote 30000 points"), std::string::npos) << piped.out;
   std::vector<std::string> quiet = args;
   quiet.push_back("-q");
-  const std::string q = run_on_terminal(quiet, code);
+  const std::string q = run_on_terminal(quiet, code, "0");
   EXPECT_EQ(code, 0);
   EXPECT_EQ(q.find("analyze: "), std::string::npos) << "--quiet: no progress, even on a terminal: " << q;
+}
+
+TEST(Progress, TheDelayCanBeMoved) {
+  test::TempDir dir;
+  write_ply(dir / "sphere.ply", sphere(30000));  // reports every 200 ms, and shows with a delay of 0
+  const std::vector<std::string> args{
+      "analyze", (dir / "sphere.ply").string(), "-o", (dir / "a.ply").string(), "--threads", "1"};
+  int code = -1;
+  const std::string late = run_on_terminal(args, code, "1e9");
+  EXPECT_EQ(code, 0) << late;
+  EXPECT_EQ(late.find("analyze: "), std::string::npos) << "ONERING_PROGRESS_AFTER=1e9: no line: " << late;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -561,6 +578,9 @@ TerminalRun run_on_terminal_until(const std::vector<std::string>& args, const st
   if (pid == 0) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     ::dup2(devnull, 1);
+    // Progress from the start: on a fast machine a stage can take under the default second,
+    // and its line would never show (the embedding of 60k points did, on the CI's machine).
+    ::setenv("ONERING_PROGRESS_AFTER", "0", 1);
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
