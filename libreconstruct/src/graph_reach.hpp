@@ -27,12 +27,16 @@ class GraphReach {
   [[nodiscard]] bool near(std::uint32_t to) const { return stamp_[to] == current_; }
 
   /// Whether a path over the graph's edges (each as long as the straight segment between its
-  /// points) joins `from` and `to` with a length of at most `limit`. A* with the straight
-  /// distance to `to` as its bound, so that only the ellipsoid with foci `from` and `to` and
-  /// major axis `limit` is searched.
+  /// points) joins `from` and `to` with a length of at most `limit`. A greedy walk towards `to`
+  /// first; then a search bounded by the straight distance to `to`, so that only the ellipsoid
+  /// with foci `from` and `to` and major axis `limit` is searched.
   [[nodiscard]] bool within(std::uint32_t from, std::uint32_t to, double limit);
 
  private:
+  /// A walk that always steps to the neighbour nearest `to` while that is nearer than where it
+  /// stands: a path it finds within `limit` answers within() without a search.
+  [[nodiscard]] bool greedy_within(std::uint32_t from, std::uint32_t to, double limit) const;
+
   const NeighbourhoodGraph& graph_;
   std::span<const Eigen::Vector3d> pos_;
   std::span<const double> lengths_;
