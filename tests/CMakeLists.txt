@@ -96,6 +96,7 @@ if(ONERING_WITH_CGAL)
   target_compile_definitions(onering_cli_tests PRIVATE ONERING_TEST_WITH_REPAIR=1)  # test_robustness.cpp
 endif()
 target_sources(onering_cli_tests PRIVATE cli/test_reconstruct_cli.cpp)  # reconstruct, bench reconstruct
+target_sources(onering_cli_tests PRIVATE cli/test_bench_orient.cpp)  # bench orient
 target_compile_definitions(onering_cli_tests PRIVATE ONERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data")  # test_bench_mesh.cpp
 # test_bench_synthetic.cpp checks the PNG plots only when Debian's python3 can import matplotlib.
 execute_process(COMMAND /usr/bin/python3 -c "import matplotlib" RESULT_VARIABLE onering_matplotlib_result

@@ -5,7 +5,9 @@
 // region). Where the referee (../shared/peers) is present, CGAL's jet + mst_orient_normals and
 // Open3D's estimate_normals + orient_normals_consistent_tangent_plane run on the same points and
 // are scored the same way; CGAL's orientation step is timed against ours (jet with and without
-// --orient). Writes orient.csv and claims.csv.
+// --orient). Writes orient.csv and claims.csv, and each variant's points (MESH_VARIANT.xyz) with
+// their true outward normals (MESH_VARIANT.truth, "nx ny nz" per line, in the points' order), so
+// that any tool's normals can be scored against the same truth.
 
 #include "analysis_input.hpp"
 #include "bench_report.hpp"
@@ -137,9 +139,10 @@ int run_bench_orient(const BenchOrientOptions& o) {
     row.orient_seconds = r.seconds;
     const NeighbourhoodGraph graph = neighbourhood_graph(a);
     row.ours = evaluation::score_orientation(r.normals, c.truth, r.confident, graph.offsets, graph.targets);
+    const std::filesystem::path xyz = o.out / (mesh_name + "_" + row.variant + ".xyz");
+    write_vectors(xyz, c.points.positions);
+    write_vectors(o.out / (mesh_name + "_" + row.variant + ".truth"), c.truth);
     if (have_peers) {
-      const std::filesystem::path xyz = o.out / (mesh_name + "_" + row.variant + ".xyz");
-      write_vectors(xyz, c.points.positions);
       const std::string k = std::to_string(o.peer_k);
       if (!cgal.empty()) {
         const std::filesystem::path plain = o.out / "cgal_jet.normals", plain_log = o.out / "cgal_jet.log";
