@@ -27,6 +27,13 @@ const std::vector<Field>& fields() {
                     &P::convexity_noise_clearance),
       real_param<P>("convexity_clean_noise", "-", "noise level (in spacings) that clean samples show, subtracted first",
                     &P::convexity_clean_noise),
+      real_param<P>("edge_length_power", "-",
+                    "an edge longer than its ends' mean ring spacing h votes with weight (h / length)^this (0: off)",
+                    &P::edge_length_power),
+      real_param<P>(
+          "edge_length_fade", "-",
+          "... on clean samples: it fades to 0 as the cloud's noise (in spacings) rises to this (0: at any noise)",
+          &P::edge_length_fade),
       real_param<P>("confidence_floor", "-", "confidence given to the least confident points, so that they still vote",
                     &P::confidence_floor),
       int_param<P>("refine_sweeps", "-", "sweeps of local refinement after the propagation", &P::refine_sweeps),
@@ -109,6 +116,8 @@ void OrientationParams::validate() const {
   at_least_0("convexity_weight", convexity_weight);
   at_least_0("convexity_noise_clearance", convexity_noise_clearance);
   at_least_0("convexity_clean_noise", convexity_clean_noise);
+  at_least_0("edge_length_power", edge_length_power);
+  at_least_0("edge_length_fade", edge_length_fade);
   at_least_0("visibility_weight", visibility_weight);
   at_least_0("visibility_anchor", visibility_anchor);
   at_least_0("visibility_start", visibility_start);

@@ -6,6 +6,7 @@
 #include "onering/core/error.hpp"
 #include "onering/evaluation/mesh_cases.hpp"
 #include "onering/evaluation/orientation_metrics.hpp"
+#include "onering/evaluation/reference_surface.hpp"
 #include "onering/reconstruct/neighbourhood_graph.hpp"
 #include "onering/reconstruct/orientation.hpp"
 
@@ -238,6 +239,44 @@ TEST(Orientation, PointsGivenTwiceAreOrientedAsPointsGivenOnce) {
     differ += r1.normals[i] != r2.normals[i] || r1.confident[i] != r2.confident[i] ||
               r2.normals[i + once.size()] != r2.normals[i];
   EXPECT_EQ(differ, 0u);
+}
+
+TEST(Orientation, OnCleanSamplesLongEdgesAcrossAThinPartVoteLess) {
+  // The bundled ellipsoid squeezed to a tenth of its width: a blade 0.04 thick (its length 1),
+  // about two point spacings at 20 000 points, so that rings join its two sides and the long
+  // edges across it vote wrong (docs/reconstruction.md, "Long edges"). Measured, inward + flagged
+  // with edge_length_power 0 / the default: uniform 30 / 5, contour slices 21 / 13.
+  const ReferenceSurface round = read_reference_surface(std::filesystem::path(ONERING_DATA_DIR) / "ellipsoid.off");
+  std::vector<Eigen::Vector3d> squeezed = round.positions;
+  for (Eigen::Vector3d& q : squeezed) q.x() *= 0.1;
+  const ReferenceSurface blade = evaluation::normalised_mesh(with_positions(round, squeezed));
+  ASSERT_GT(evaluation::signed_volume(blade), 0) << "the faces wind outward";
+  OrientationParams off;
+  off.edge_length_power = 0;
+  for (const evaluation::MeshVariant v :
+       {evaluation::MeshVariant::Uniform, evaluation::MeshVariant::Contour, evaluation::MeshVariant::NoiseLow}) {
+    evaluation::MeshCaseParams cp;
+    cp.n = 20000;
+    const evaluation::MeshCase c = evaluation::make_mesh_case(blade, v, cp);
+    const PointAnalysis a = analyze(c.points, {}, {});
+    const NeighbourhoodGraph g = neighbourhood_graph(a);
+    const OrientationResult with = orient_normals(c.points, a, {}, {}), without = orient_normals(c.points, a, off, {});
+    const auto wrong = [&](const OrientationResult& r) {
+      const auto score = evaluation::score_orientation(r.normals, c.truth, r.confident, g.offsets, g.targets);
+      return score.inward + score.unoriented;
+    };
+    const std::string name(evaluation::variant_name(v));
+    if (v == evaluation::MeshVariant::NoiseLow) {
+      // Under noise the weighting has faded out: the same orientation, bit for bit.
+      EXPECT_EQ(with.normals, without.normals) << name;
+      continue;
+    }
+    if (v == evaluation::MeshVariant::Uniform) {
+      EXPECT_GE(wrong(without), 10u) << name << ": the blade must show the problem";
+      EXPECT_LE(2 * wrong(with), wrong(without)) << name << ": " << wrong(with) << " against " << wrong(without);
+    }
+    EXPECT_LT(wrong(with), wrong(without)) << name;
+  }
 }
 
 TEST(Orientation, UnderNoiseTheConvexityVoteCountsOnlyWhatIsBeyondTheNoise) {

@@ -96,6 +96,9 @@ void vote_on_edges(OrientState& s) {
   // In the graph's CSR layout (each undirected edge stored twice, same value).
   s.vote.assign(g.targets.size(), 0.0);
   auto conf = [&](std::size_t i) { return std::max(a.confidence[i], p.confidence_floor); };
+  const double length_power = p.edge_length_fade > 0
+                                  ? p.edge_length_power * std::max(0.0, 1.0 - s.noise / p.edge_length_fade)
+                                  : p.edge_length_power;
   for (std::size_t i = 0; i < s.n; ++i)
     for (std::size_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
       const std::uint32_t j = g.targets[e];
@@ -116,6 +119,9 @@ void vote_on_edges(OrientState& s) {
       const double convex =
           len2 > 0 ? std::clamp(4 * beyond(u.dot(a.normals[i])) * beyond(-u.dot(a.normals[j])) / len2, -1.0, 1.0) : 0.0;
       s.vote[e] = std::sqrt(conf(i) * conf(j)) * (dot + p.winding_weight * wind + p.convexity_weight * convex);
+      // A long edge is the likelier bridge across a thin part (docs/reconstruction.md, "Long edges").
+      const double h = 0.5 * (s.spacing[i] + s.spacing[j]);
+      if (length_power > 0 && h * h < len2) s.vote[e] *= std::pow(h / std::sqrt(len2), length_power);
     }
 }
 

@@ -48,6 +48,16 @@ struct OrientationParams {
   /// nothing changes.
   double convexity_noise_clearance = 2.0;
   double convexity_clean_noise = 0.1;
+  /// On clean samples an edge longer than its ends' mean ring spacing h votes with weight
+  /// (h / length)^this. The long edges are the ones that bridge a thin part: on the cow's contour
+  /// slices the edges that join a slice's two sides across its horns and tail are 1.3-1.6x as
+  /// long as the right ones beside them, and vote wrong. 1 took those slices from 422 to 385
+  /// points wrong; 0 is off (docs/reconstruction.md, "Long edges").
+  double edge_length_power = 1.0;
+  /// Under noise the rings' edge lengths are the noise's, not the shape's (at the referee's
+  /// noise_low the weighting cost the cow 104 points of 100 000), so the power fades linearly to 0
+  /// as the cloud's noise (above, in spacings) rises from 0 to this; 0 keeps it at any noise.
+  double edge_length_fade = 0.02;
   /// Confidence given to the analysis' least confident points, so that they still vote.
   double confidence_floor = 0.05;
   /// Sweeps of local refinement after the propagation (each point takes the sign its weighted
