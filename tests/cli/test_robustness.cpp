@@ -475,15 +475,16 @@ TEST_P(CleanSphere, SixtyThousandPointsWithinSixtySeconds) {
 INSTANTIATE_TEST_SUITE_P(Commands, CleanSphere, ::testing::ValuesIn(command_names()),
                          [](const auto& i) { return i.param; });
 
-/// Runs onering with stderr on a pseudo-terminal; returns what the terminal showed.
-/// `progress_after` sets ONERING_PROGRESS_AFTER in the child (empty: unset, the default second).
-std::string run_on_terminal(const std::vector<std::string>& args, int& code, const char* progress_after = "") {
+/// Starts onering with stderr on a pseudo-terminal (stdout to /dev/null) and returns its pid;
+/// `master` is the terminal's end to read. `progress_after` sets ONERING_PROGRESS_AFTER in the
+/// child (empty: unset, the default second).
+pid_t spawn_on_terminal(const std::vector<std::string>& args, const char* progress_after, int& master) {
   std::vector<std::string> argv_s{ONERING_CLI};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
-  int master = -1;
+  master = -1;
   const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
   if (pid == 0) {
     const int devnull = ::open("/dev/null", O_WRONLY);
@@ -495,6 +496,13 @@ std::string run_on_terminal(const std::vector<std::string>& args, int& code, con
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
+  return pid;
+}
+
+/// Runs onering with stderr on a pseudo-terminal; returns what the terminal showed.
+std::string run_on_terminal(const std::vector<std::string>& args, int& code, const char* progress_after = "") {
+  int master = -1;
+  const pid_t pid = spawn_on_terminal(args, progress_after, master);
   std::string seen;
   char buf[4096];
   for (;;) {
@@ -565,25 +573,13 @@ struct TerminalRun {
 /// soon as the terminal shows `marker`: a later stage is interrupted whatever the machine's speed.
 TerminalRun run_on_terminal_until(const std::vector<std::string>& args, const std::string& marker, int sig,
                                   double timeout_s) {
-  std::vector<std::string> argv_s{ONERING_CLI};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
   TerminalRun r;
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   int master = -1;
-  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    // Progress from the start: on a fast machine a stage can take under the default second,
-    // and its line would never show (the embedding of 60k points did, on the CI's machine).
-    ::setenv("ONERING_PROGRESS_AFTER", "0", 1);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
+  // Progress from the start: on a fast machine a stage can take under the default second, and
+  // its line would never show (the embedding of 60k points did, on the CI's machine).
+  const pid_t pid = spawn_on_terminal(args, "0", master);
   bool killed_for_time = false;
   for (;;) {
     pollfd fd{master, POLLIN, 0};
